@@ -1,0 +1,25 @@
+"""One base error for the toolkit's core, and the few specific kinds callers catch."""
+
+
+class Error(Exception):
+    """Base class of every error raised on purpose by :mod:`hfa`."""
+
+
+class FeatureError(Error, ValueError):
+    """A feature vector does not match what an automaton declares."""
+
+
+class RecursionRefused(Error, ValueError):
+    """A state would make an automaton its own descendant."""
+
+
+class UnboundParameter(Error, ValueError):
+    """An automaton was run with a parameter not bound down to a target."""
+
+
+class LibraryError(Error, ValueError):
+    """A library file is unreadable or invalid; the message names the file, the place and why."""
+
+
+class NotFitted(Error, RuntimeError):
+    """A learner was asked to predict before it was fitted."""

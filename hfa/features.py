@@ -1,0 +1,132 @@
+"""Feature declarations: the three kinds of the paper, plus validation of a feature vector.
+
+A feature is declared once (by a world, or by an automaton for its own use) and every vector an
+automaton sees is checked against the declarations, so a typo or a NaN fails loudly at the
+boundary instead of silently steering a decision tree.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+from hfa.errors import FeatureError
+
+KINDS = ("categorical", "continuous", "toroidal")
+
+
+@dataclass(frozen=True)
+class Feature:
+    """One observable feature.
+
+    Args:
+        name: Unique name within a world or automaton.
+        kind: ``"categorical"`` (finite unordered set, booleans included), ``"continuous"``
+            (1-D metric) or ``"toroidal"`` (1-D wrap-around, with ``period``).
+        values: The allowed values of a categorical feature.
+        period: The period of a toroidal feature (e.g. ``2*pi`` for an angle in radians).
+        parameters: Names of the feature's parameters (``distance_to(target)``); an automaton
+            binds each to a target or to one of its own parameters.
+    """
+
+    name: str
+    kind: str
+    values: tuple = ()
+    period: float | None = None
+    parameters: tuple[str, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name:
+            raise FeatureError(f"feature name must be a non-empty string, got {self.name!r}")
+        if self.kind not in KINDS:
+            raise FeatureError(f"feature {self.name!r}: kind must be one of {KINDS}, got {self.kind!r}")
+        if self.kind == "categorical":
+            if len(self.values) < 1 or len(set(self.values)) != len(self.values):
+                raise FeatureError(f"feature {self.name!r}: categorical values must be distinct and non-empty, got {self.values!r}")
+        elif self.values:
+            raise FeatureError(f"feature {self.name!r}: only categorical features have values")
+        if self.kind == "toroidal":
+            if not isinstance(self.period, (int, float)) or not math.isfinite(self.period) or self.period <= 0:
+                raise FeatureError(f"feature {self.name!r}: toroidal period must be a positive finite number, got {self.period!r}")
+        elif self.period is not None:
+            raise FeatureError(f"feature {self.name!r}: only toroidal features have a period")
+
+    def check(self, value: Any) -> Any:
+        """Return ``value`` if it is valid for this feature, else raise :class:`FeatureError`."""
+        if self.kind == "categorical":
+            if value not in self.values or (isinstance(value, float) and math.isnan(value)):
+                raise FeatureError(f"feature {self.name!r}: value {value!r} is not one of {list(self.values)!r}")
+            return value
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise FeatureError(f"feature {self.name!r}: expected a number, got {value!r}")
+        if not math.isfinite(value):
+            raise FeatureError(f"feature {self.name!r}: value {value!r} is not finite")
+        return value
+
+    def to_dict(self) -> dict:
+        """A JSON-ready description (see ``docs/library-format.md``)."""
+        out: dict[str, Any] = {"name": self.name, "kind": self.kind}
+        if self.kind == "categorical":
+            out["values"] = list(self.values)
+        if self.kind == "toroidal":
+            out["period"] = self.period
+        if self.parameters:
+            out["parameters"] = list(self.parameters)
+        return out
+
+    @classmethod
+    def from_dict(cls, data: Mapping) -> "Feature":
+        """Inverse of :meth:`to_dict`; raises :class:`FeatureError` on a malformed entry."""
+        if not isinstance(data, Mapping):
+            raise FeatureError(f"a feature must be an object, got {data!r}")
+        unknown = set(data) - {"name", "kind", "values", "period", "parameters"}
+        if unknown:
+            raise FeatureError(f"feature {data.get('name')!r}: unknown keys {sorted(unknown)}")
+        values = data.get("values", [])
+        params = data.get("parameters", [])
+        if not isinstance(values, list) or not isinstance(params, list):
+            raise FeatureError(f"feature {data.get('name')!r}: values and parameters must be lists")
+        return cls(
+            name=data.get("name"),
+            kind=data.get("kind"),
+            values=tuple(values),
+            period=data.get("period"),
+            parameters=tuple(params),
+        )
+
+
+def categorical(name: str, values, *, parameters=()) -> Feature:
+    """A categorical feature over a finite unordered set of values."""
+    return Feature(name, "categorical", values=tuple(values), parameters=tuple(parameters))
+
+
+def boolean(name: str, *, parameters=()) -> Feature:
+    """A boolean feature (a categorical one over ``False, True``)."""
+    return Feature(name, "categorical", values=(False, True), parameters=tuple(parameters))
+
+
+def continuous(name: str, *, parameters=()) -> Feature:
+    """A 1-D metric feature."""
+    return Feature(name, "continuous", parameters=tuple(parameters))
+
+
+def toroidal(name: str, period: float, *, parameters=()) -> Feature:
+    """A 1-D wrap-around feature with the given period."""
+    return Feature(name, "toroidal", period=float(period), parameters=tuple(parameters))
+
+
+DONE = boolean("done")
+FAILED = boolean("failed")
+"""The automatic features: true iff the current state's behaviour is an automaton that raised its flag."""
+
+
+def check_vector(features: tuple[Feature, ...], vector: Mapping[str, Any]) -> None:
+    """Check a feature vector against declarations: no missing or extra names, valid values."""
+    declared = {f.name for f in features}
+    given = set(vector)
+    if declared != given:
+        missing, extra = sorted(declared - given), sorted(given - declared)
+        raise FeatureError(f"feature vector mismatch: missing {missing}, extra {extra}")
+    for f in features:
+        f.check(vector[f.name])
