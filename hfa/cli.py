@@ -1,0 +1,58 @@
+"""The ``hfa`` command. Subcommands are plugged in through entry points, so ``hfa`` imports none of
+the other packages: ``hfa.commands`` entries are ``add_parser(subparsers)`` functions, and
+``hfa.benchmarks`` entries are ``run(*, repeats) -> dict`` functions behind ``hfa bench NAME``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from importlib.metadata import entry_points
+
+from hfa.errors import Error
+
+
+def _bench(args: argparse.Namespace) -> int:
+    benches = {ep.name: ep for ep in entry_points(group="hfa.benchmarks")}
+    if args.name not in benches:
+        print(f"hfa bench: unknown benchmark {args.name!r}; known: {sorted(benches)}", file=sys.stderr)
+        return 2
+    figures = benches[args.name].load()(repeats=args.repeats, progress=not args.json)
+    if args.json:
+        print(json.dumps(figures))
+    else:
+        width = max(len(k) for k in figures)
+        for key, value in figures.items():
+            print(f"{key:<{width}}  {value}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full parser, with every installed subcommand."""
+    parser = argparse.ArgumentParser(prog="hfa", description="Teach robots behaviours by demonstration.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    bench = sub.add_parser("bench", help="measure speed; prints figures (one JSON object with --json)")
+    bench.add_argument("name", help="which benchmark: " + ", ".join(sorted(ep.name for ep in entry_points(group="hfa.benchmarks"))))
+    bench.add_argument("--repeats", type=int, default=5, help="runs per figure; the median is reported")
+    bench.add_argument("--json", action="store_true", help="print one JSON object")
+    bench.set_defaults(func=_bench)
+    for ep in sorted(entry_points(group="hfa.commands"), key=lambda e: e.name):
+        ep.load()(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``hfa`` command; errors of the toolkit print one line, no traceback."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except Error as exc:
+        print(f"hfa {args.command}: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
