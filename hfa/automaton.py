@@ -1,0 +1,236 @@
+"""The hierarchical finite-state automaton: a Moore machine whose states run behaviours.
+
+Semantics (HFA paper, section IV.A): exactly one state is active; ``start`` is the start state and
+idles; starting the automaton resets it to ``start``. Each pulse queries the transition function
+for the next state, and on a change stops the old state's behaviour and starts the new one, then
+pulses the active behaviour. The flag states ``done`` and ``failed`` raise the automaton's flag and
+jump to ``start`` in the same tick. The automatic features ``done`` and ``failed`` tell whether the
+active state's behaviour is an automaton that raised that flag on its last pulse.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Iterable, Mapping, Sequence
+
+from hfa.behaviors.atomic import Idle
+from hfa.behaviors.base import Behavior
+from hfa.errors import Error, FeatureError, RecursionRefused, UnboundParameter
+from hfa.features import DONE, FAILED, Feature, check_vector
+from hfa.learners.encoding import Encoder
+from hfa.learners.examples import ExampleSet
+from hfa.learners.transition import TransitionLearner
+
+START = "start"
+FLAGS = ("done", "failed")
+RESERVED = (START, *FLAGS)
+
+
+@dataclass(frozen=True)
+class State:
+    """A state's behaviour and how the behaviour's parameters are bound.
+
+    ``bindings`` maps each parameter of the behaviour to a target (``"ball"``) or to a parameter
+    of the enclosing automaton, written ``"$name"``.
+    """
+
+    behavior: Behavior
+    bindings: Mapping[str, str] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class FeatureUse:
+    """A feature as an automaton uses it: with its parameters bound, under a stable key."""
+
+    feature: Feature
+    bindings: Mapping[str, str] = field(default_factory=dict)
+
+    @property
+    def key(self) -> str:
+        """``name``, or ``name(p=target,...)`` for a parameterised feature."""
+        if not self.feature.parameters:
+            return self.feature.name
+        bound = ",".join(f"{p}={self.bindings.get(p, '?')}" for p in self.feature.parameters)
+        return f"{self.feature.name}({bound})"
+
+
+def _resolve(bindings: Mapping[str, str], own: Mapping[str, str], where: str) -> dict[str, str]:
+    out = {}
+    for param, target in bindings.items():
+        if target.startswith("$"):
+            if target[1:] not in own:
+                raise UnboundParameter(f"{where}: parameter {param!r} is bound to {target!r}, which is not bound")
+            out[param] = own[target[1:]]
+        else:
+            out[param] = target
+    return out
+
+
+class Automaton(Behavior):
+    """A learned Moore machine over behaviours.
+
+    Args:
+        name: Name of the automaton (unique in a library).
+        states: Behaviours by state name; a value is a :class:`Behavior` or a :class:`State`.
+            ``start``, ``done`` and ``failed`` are added automatically and are reserved.
+        features: Features the transition function may use (a :class:`Feature`, or a
+            :class:`FeatureUse` for a parameterised one). ``done``/``failed`` are always added.
+        parameters: The automaton's own parameters, which states and features may bind to.
+        learner: The transition learner (default: per-state decision trees, argmax).
+
+    Raises:
+        RecursionRefused: if a state's behaviour has this automaton among its descendants.
+    """
+
+    def __init__(self, name: str, states: Mapping[str, Behavior | State], features: Sequence[Feature | FeatureUse] = (),
+                 *, parameters: Sequence[str] = (), learner: TransitionLearner | None = None) -> None:
+        super().__init__()
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"automaton name must be a non-empty string, got {name!r}")
+        self.name = name
+        self.parameters = tuple(parameters)
+        self.states: dict[str, State] = {START: State(Idle())}
+        for state_name, behavior in states.items():
+            self.add_state(state_name, behavior)
+        uses = [f if isinstance(f, FeatureUse) else FeatureUse(f) for f in features]
+        keys = [u.key for u in uses]
+        if len(set(keys)) != len(keys) or set(keys) & set(FLAGS):
+            raise ValueError(f"automaton {name!r}: feature keys must be unique and not 'done'/'failed', got {keys}")
+        self.feature_uses = tuple(uses) + (FeatureUse(DONE), FeatureUse(FAILED))
+        self.encoder = Encoder([(u.key, u.feature) for u in self.feature_uses])
+        self.learner = learner if learner is not None else TransitionLearner()
+        self.examples = ExampleSet()
+        self.current = START
+        self._fitted = False
+
+    # -- structure -------------------------------------------------------------------------
+    def add_state(self, name: str, behavior: Behavior | State) -> None:
+        """Add a state; validates before changing anything."""
+        state = behavior if isinstance(behavior, State) else State(behavior)
+        if not isinstance(name, str) or not name or name in RESERVED:
+            raise ValueError(f"automaton {self.name!r}: state name {name!r} is empty or reserved ({', '.join(RESERVED)})")
+        if name in self.states:
+            raise ValueError(f"automaton {self.name!r}: state {name!r} already exists")
+        if not isinstance(state.behavior, Behavior):
+            raise TypeError(f"automaton {self.name!r}: state {name!r} needs a Behavior, got {type(state.behavior).__name__}")
+        cycle = find_cycle(state.behavior, self)
+        if cycle:
+            raise RecursionRefused(f"state {name!r} would make {self.name!r} its own descendant: {' -> '.join(cycle)}")
+        for param, target in state.bindings.items():
+            if param not in state.behavior.parameters:
+                raise ValueError(f"automaton {self.name!r}: state {name!r} binds unknown parameter {param!r}")
+            if target.startswith("$") and target[1:] not in self.parameters:
+                raise ValueError(f"automaton {self.name!r}: state {name!r} binds {param!r} to {target!r}, not a parameter of {self.name!r}")
+        self.states[name] = state
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """Every state the transition function may choose: start, the behaviours' states, the flags."""
+        return (*self.states, *FLAGS)
+
+    @property
+    def features(self) -> tuple[Feature, ...]:
+        """Declarations of the feature vector this automaton reads, in key order."""
+        return tuple(Feature(u.key, u.feature.kind, u.feature.values, u.feature.period) for u in self.feature_uses)
+
+    def children(self) -> Iterable[Behavior]:
+        """The behaviours of the states."""
+        return (s.behavior for s in self.states.values())
+
+    # -- learning ----------------------------------------------------------------------------
+    def fit(self) -> "Automaton":
+        """Build the classifiers from the stored examples; returns self."""
+        self.learner.fit(self.examples.examples, self.encoder)
+        self._fitted = True
+        return self
+
+    def transition(self, state: str, vector: Mapping[str, Any]) -> str:
+        """T(f, S): the next state; with no examples, stay."""
+        if not self._fitted:
+            return state
+        return self.learner.predict(state, vector)
+
+    def distribution(self, state: str, vector: Mapping[str, Any]) -> dict[str, float]:
+        """The leaf probabilities behind the decision in ``state``."""
+        if not self._fitted:
+            return {state: 1.0}
+        return self.learner.distribution(state, vector)
+
+    # -- running -----------------------------------------------------------------------------
+    def observe(self, world) -> dict[str, Any]:
+        """The feature vector this automaton sees now, checked against its declarations."""
+        obs = world.observe()
+        vector: dict[str, Any] = {}
+        for u in self.feature_uses[:-2]:
+            if u.feature.parameters:
+                vector[u.key] = world.measure(u.feature.name, _resolve(u.bindings, self.bindings, f"feature {u.key!r}"))
+            else:
+                vector[u.key] = obs[u.feature.name] if u.feature.name in obs else _missing(u.key, obs)
+        child = self.states[self.current].behavior
+        vector["done"], vector["failed"] = child.done, child.failed
+        check_vector(self.features, vector)
+        return vector
+
+    def on_start(self, world) -> None:
+        for state_name, state in self.states.items():
+            _resolve(state.bindings, self.bindings, f"automaton {self.name!r}, state {state_name!r}")
+        self.current = START
+        self._start_state(world, START)
+
+    def _start_state(self, world, name: str) -> None:
+        state = self.states[name]
+        state.behavior.start(world, _resolve(state.bindings, self.bindings, f"state {name!r}"))
+
+    def switch(self, world, next_state: str) -> None:
+        """Leave the current state for ``next_state``: stop, flag if it is a flag state, start."""
+        if next_state not in self.states and next_state not in FLAGS:
+            raise Error(f"automaton {self.name!r} has no state {next_state!r}")
+        if next_state == self.current:
+            return
+        self.states[self.current].behavior.stop(world)
+        if next_state in FLAGS:
+            self._raise_flag(next_state)
+            next_state = START
+        self.current = next_state
+        self._start_state(world, next_state)
+
+    def on_pulse(self, world) -> None:
+        vector = self.observe(world)
+        self.switch(world, self.transition(self.current, vector))
+        self.states[self.current].behavior.pulse(world)
+
+    def on_stop(self, world) -> None:
+        self.states[self.current].behavior.stop(world)
+
+
+def _missing(key: str, obs: Mapping[str, Any]):
+    raise FeatureError(f"the world reports no feature {key!r}; it has {sorted(obs)}")
+
+
+def find_cycle(behavior: Behavior, root: Behavior) -> list[str] | None:
+    """The path from ``root`` back to itself through ``behavior``, or None if there is no cycle.
+
+    Automata are identified by object and by name, so a library automaton that refers to its own
+    name is refused as well as an object placed inside itself.
+    """
+
+    def walk(node: Behavior, path: list[str]) -> list[str] | None:
+        if node is root or (isinstance(node, Automaton) and node.name == root.name):
+            return path + [root.name]
+        for child in getattr(node, "children", lambda: ())():
+            found = walk(child, path + [node.name])
+            if found:
+                return found
+        return None
+
+    return walk(behavior, [root.name])
+
+
+def trivial(behavior: Behavior, name: str) -> Automaton:
+    """The one-state automaton that only runs ``behavior`` (for two states with one behaviour).
+
+    It leaves ``start`` for the behaviour on its first pulse and stays there.
+    """
+    auto = Automaton(name, {behavior.name or "run": behavior})
+    auto.examples.record(START, behavior.name or "run", {"done": False, "failed": False}, time_s=0.0)
+    return auto.fit()

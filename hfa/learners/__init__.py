@@ -1,0 +1,9 @@
+"""Learning transition functions from a demonstrator's examples."""
+
+from hfa.learners.blame import blame
+from hfa.learners.encoding import Encoder
+from hfa.learners.examples import Example, ExampleSet
+from hfa.learners.transition import TransitionLearner
+from hfa.learners.tree import TransitionTree
+
+__all__ = ["Encoder", "Example", "ExampleSet", "TransitionLearner", "TransitionTree", "blame"]

@@ -1,0 +1,140 @@
+"""A decision tree with probabilistic leaves, compiled to plain arrays.
+
+Fitting wraps scikit-learn's ``DecisionTreeClassifier``; the fitted tree is then copied to flat
+Python lists (feature, threshold, children, leaf distribution), which makes one prediction a
+handful of list lookups (a few microseconds, against ~50 µs for ``predict`` on one sample) and
+gives the library an explicit, non-executable form to store.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+from sklearn.tree import DecisionTreeClassifier
+
+from hfa.errors import NotFitted
+
+_CONSTRAINTS = {
+    "max_depth": lambda v: v is None or (isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= 64),
+    "min_samples_leaf": lambda v: isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= 10_000,
+    "ccp_alpha": lambda v: isinstance(v, (int, float)) and not isinstance(v, bool) and 0.0 <= v <= 1.0,
+    "random_state": lambda v: isinstance(v, int) and not isinstance(v, bool) and 0 <= v < 2**32,
+}
+
+
+def check_params(params: Mapping[str, Any]) -> None:
+    """Raise ValueError naming the first tree parameter outside its allowed range."""
+    for name, ok in _CONSTRAINTS.items():
+        if name in params and not ok(params[name]):
+            raise ValueError(f"tree parameter {name}={params[name]!r} is out of range")
+
+
+class TransitionTree:
+    """Classifier from encoded rows to next-state labels.
+
+    Args:
+        max_depth: Maximum depth of the tree (None: grow until leaves are pure).
+        min_samples_leaf: Minimum number of examples in a leaf.
+        ccp_alpha: Cost-complexity pruning strength (0: no pruning).
+        random_state: Seed of scikit-learn's feature permutation (ties between equal splits).
+    """
+
+    def __init__(self, *, max_depth: int | None = None, min_samples_leaf: int = 1, ccp_alpha: float = 0.0, random_state: int = 0) -> None:
+        self.max_depth = max_depth
+        self.min_samples_leaf = min_samples_leaf
+        self.ccp_alpha = ccp_alpha
+        self.random_state = random_state
+
+    def get_params(self) -> dict[str, Any]:
+        """The constructor arguments, as stored."""
+        return {"max_depth": self.max_depth, "min_samples_leaf": self.min_samples_leaf, "ccp_alpha": self.ccp_alpha, "random_state": self.random_state}
+
+    def fit(self, X: Sequence[Sequence[float]], y: Sequence[str]) -> "TransitionTree":
+        """Fit on encoded rows ``X`` and labels ``y``; returns self."""
+        check_params(self.get_params())
+        if len(X) != len(y) or len(y) == 0:
+            raise ValueError(f"need as many rows as labels and at least one, got {len(X)} rows and {len(y)} labels")
+        X_arr = np.asarray(X, dtype=float).reshape(len(y), -1)
+        if X_arr.shape[1] == 0:  # no features: the tree is its root, the label frequencies
+            X_arr = np.zeros((len(y), 1))
+        clf = DecisionTreeClassifier(**self.get_params()).fit(X_arr, np.asarray(y, dtype=object))
+        t = clf.tree_
+        self.classes_ = [str(c) for c in clf.classes_]
+        self.feature_ = [int(f) for f in t.feature]
+        self.threshold_ = [float(v) for v in t.threshold]
+        self.left_ = [int(c) for c in t.children_left]
+        self.right_ = [int(c) for c in t.children_right]
+        counts = t.value[:, 0, :]
+        self.proba_ = [[float(p) for p in row / row.sum()] for row in counts]
+        self.n_features_in_ = int(np.asarray(X).reshape(len(y), -1).shape[1])
+        return self
+
+    def _check_fitted(self) -> None:
+        if not hasattr(self, "classes_"):
+            raise NotFitted("TransitionTree is not fitted yet; call fit() first")
+
+    def leaf(self, row: Sequence[float]) -> int:
+        """Index of the leaf that ``row`` falls in."""
+        self._check_fitted()
+        feature, threshold, left, right = self.feature_, self.threshold_, self.left_, self.right_
+        node = 0
+        while left[node] != -1:
+            node = left[node] if row[feature[node]] <= threshold[node] else right[node]
+        return node
+
+    def distribution(self, row: Sequence[float]) -> dict[str, float]:
+        """Leaf distribution over labels for ``row``."""
+        return dict(zip(self.classes_, self.proba_[self.leaf(row)]))
+
+    def predict_one(self, row: Sequence[float]) -> str:
+        """The most probable label (ties: the first class in sorted order, as scikit-learn)."""
+        proba = self.proba_[self.leaf(row)]
+        return self.classes_[max(range(len(proba)), key=proba.__getitem__)]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The compiled tree as JSON-ready arrays."""
+        self._check_fitted()
+        return {
+            "classes": self.classes_, "n_features": self.n_features_in_, "feature": self.feature_,
+            "threshold": self.threshold_, "left": self.left_, "right": self.right_, "proba": self.proba_,
+        }
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], *, params: Mapping[str, Any] | None = None) -> "TransitionTree":
+        """Rebuild a compiled tree, checking that the arrays form a valid tree; ValueError names the field."""
+        tree = cls(**(params or {}))
+        try:
+            classes, n_features = list(data["classes"]), data["n_features"]
+            feature, threshold = list(data["feature"]), list(data["threshold"])
+            left, right, proba = list(data["left"]), list(data["right"]), [list(p) for p in data["proba"]]
+        except (KeyError, TypeError) as exc:
+            raise ValueError(f"tree is missing or has a malformed field: {exc}") from None
+        n = len(feature)
+        if not classes or not all(isinstance(c, str) for c in classes):
+            raise ValueError("tree.classes must be a non-empty list of state names")
+        if not isinstance(n_features, int) or isinstance(n_features, bool) or not 0 <= n_features <= 10_000:
+            raise ValueError(f"tree.n_features={n_features!r} is out of range")
+        if n == 0 or not (len(threshold) == len(left) == len(right) == len(proba) == n):
+            raise ValueError("tree arrays feature/threshold/left/right/proba must be non-empty and of equal length")
+        for i in range(n):
+            leaf = left[i] == -1
+            if leaf != (right[i] == -1):
+                raise ValueError(f"tree node {i}: a node has both children or none")
+            if not leaf:
+                for child, side in ((left[i], "left"), (right[i], "right")):
+                    if not isinstance(child, int) or not i < child < n:
+                        raise ValueError(f"tree.{side}[{i}]={child!r}: children must come after their parent")
+                f, th = feature[i], threshold[i]
+                if not isinstance(f, int) or not 0 <= f < max(n_features, 1):
+                    raise ValueError(f"tree.feature[{i}]={f!r} is not a column index")
+                if not isinstance(th, (int, float)) or not math.isfinite(th):
+                    raise ValueError(f"tree.threshold[{i}]={th!r} is not a finite number")
+            p = proba[i]
+            if len(p) != len(classes) or not all(isinstance(x, (int, float)) and 0 <= x <= 1 for x in p) or abs(sum(p) - 1) > 1e-6:
+                raise ValueError(f"tree.proba[{i}] is not a distribution over {len(classes)} classes")
+        tree.classes_, tree.n_features_in_ = classes, n_features
+        tree.feature_, tree.threshold_ = feature, [float(t) for t in threshold]
+        tree.left_, tree.right_, tree.proba_ = left, right, proba
+        return tree
