@@ -1,0 +1,730 @@
+"""The learning classifier system of *Robot Shaping*: LCS0 and its improvement ICS (Ch. 2).
+
+One :class:`ClassifierSystem` is one behavioural module of ALECSYS. Every cycle it reads tagged
+environment messages, matches its classifiers against the message list, lets the effector
+classifiers resolve which action is executed and the internal ones auction the internal message
+list, receives the trainer's reinforcement and apportions credit with the bucket brigade. Rule
+discovery is the panmictic GA (the m strongest breed, the m weakest are replaced) plus the cover
+detector and cover effector; ICS calls the GA when the strength "energy" reaches a steady state,
+adds mutespec and inhibits weak classifiers. Names follow the book's procedures; the notes'
+section numbers (§) refer to ``shared/spec/robot-shaping-ch1_3.md``, and every value the OCR lost
+is a parameter whose default is the notes' proposal (see ``docs/shaping.md``).
+
+The population is held as packed integers: each condition is a care mask and a value, each action
+an integer, so matching every classifier against every message is one NumPy expression.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Sequence
+
+import numpy as np
+from sklearn.base import BaseEstimator
+
+from shaping._params import Interval, Options, RandomState, validate
+from shaping.errors import MessageError, NotInitialised
+from shaping.messages import EFFECTOR_TAG, INTERNAL_TAG, MessageList, condition_string, parse_action, parse_condition
+
+_EMPTY = np.zeros(0, dtype=np.int64)
+_WEIGHT_FLOOR = 1e-6  # selection weight of a classifier whose bid is <= 0 (§2.3, proposed)
+
+
+class MatchSet:
+    """MS: the classifiers whose two conditions are each matched by at least one message (L80).
+
+    Attributes:
+        message_list: The message list that was matched.
+        hits: Boolean array ``(2, n_classifiers, len(message_list))``: condition c of classifier i
+            matches message j.
+        classifiers: Indices of the matched classifiers (a classifier appears once; copies of a
+            rule are separate classifiers, so MS is a multiset of rules).
+        effector: MS-eff, the matched classifiers whose action is a motor message.
+        internal: MS-int, the matched classifiers whose action is an internal message.
+    """
+
+    __slots__ = ("message_list", "hits", "classifiers", "effector", "internal")
+
+    def __init__(self, message_list: MessageList, hits: np.ndarray, classifiers: np.ndarray,
+                 effector: np.ndarray, internal: np.ndarray) -> None:
+        self.message_list = message_list
+        self.hits = hits
+        self.classifiers = classifiers
+        self.effector = effector
+        self.internal = internal
+
+    def __len__(self) -> int:
+        return len(self.classifiers)
+
+
+class ClassifierSystem(BaseEstimator):
+    """A learning classifier system: LCS0 or ICS, trained online by a reinforcement program.
+
+    Defaults give ICS with the Chase interface (6-bit messages: 2 tag bits and a 4-bit motor
+    command); :meth:`lcs0` gives the basic system. The constructor only stores its arguments;
+    :meth:`reset` (or the first :meth:`step`) validates them and draws the random population.
+
+    Parameters:
+        n_classifiers: |CS|, the population size. Book: 300 on three transputers (L290, L465).
+            Integer >= 2.
+        message_length: k, the length of messages, conditions and actions, "the longest among
+            sensor and motor messages" (L351); a classifier is 3k symbols. Default 6. 2..62.
+        tag_length: Tag bits at the head of every message (2 in every experiment, L242). 1..k-1.
+        effector_length: Motor-command bits after the tag of an effector action; the action
+            returned by :meth:`act` is this field (Chase: 2 bits per motor, 4). Bits after it are
+            unused, as in L846. 1..k - tag_length.
+        internal_tag: Tag of messages posted to MLI. The book gives no codes; default ``0b01``.
+        effector_tag: Tag of motor messages; a classifier is an effector classifier iff its action
+            starts with it. Default ``0b10``. Must differ from ``internal_tag``.
+        message_list_length: |MLI|, how many internal messages may be posted per cycle ("message
+            list length", ML; 1 is best, L277). Integer >= 1.
+        initial_strength: S0, the equal starting strength (L83; value lost, proposed 100). > 0.
+        bid_coefficient: c_bid in ``bid = c_bid * spec^beta * Str`` (box 2.2 lost, proposed 0.1).
+            In (0, 1].
+        bid_specificity_exponent: beta, weight of specificity in the bid; 0 (default) ignores it.
+            Non-canonical option for default hierarchies (§2.7). >= 0.
+        life_tax: c_life, the "small percentage" of strength every classifier loses per cycle
+            (L86; proposed 0.005). In [0, 1).
+        share_reinforcement: True (default) splits the reinforcement among the classifiers whose
+            messages selected the action; False gives each the whole amount (C.2 #2).
+        ga_trigger: ``"energy"`` (ICS: GA at energy steady state, L98-L102) or ``"period"``
+            (LCS0: every ``ga_period`` cycles).
+        ga_period: q, cycles between GA calls in LCS0 (500 in Ch. 4, L293). Integer >= 1.
+        energy_window: k of the steady-state test, in cycles (50; 20-100 robust, L102). >= 1.
+        ga_max_period: Non-canonical safety cap: with the energy trigger, call the GA anyway after
+            this many cycles. None (default) = no cap.
+        ga_n_replaced: m (NC in Table 4.3), the number of strongest parents and of weakest
+            classifiers replaced per GA call (value lost; proposed 10% of |CS|, 30).
+            1..n_classifiers // 2.
+        crossover_probability: Pc, chance that a mated pair is crossed at one point (lost; 1.0).
+        mutation_probability: Pm, per-symbol mutation chance (lost; 0.01). A condition symbol
+            becomes one of the other two of {0, 1, #}; an action bit flips.
+        hash_probability: p_#, chance that a symbol of a random or covering condition is ``#``
+            ("a random number of #s", L95; proposed 0.33).
+        effector_fraction: Chance that a random classifier (initial population, cover detector) is
+            an effector classifier rather than an internal one (proposed 0.5).
+        cover_effector_probability: P_ce, chance per cycle of covering an action no active
+            classifier can produce (0.1, L95).
+        mutespec_threshold: r, a classifier oscillates when the variance of its rewards is at least
+            r times the population's mean variance (1.25, L108). None disables mutespec (LCS0).
+        mutespec_min_samples: Rewards a classifier must have received before it can oscillate
+            (proposed 10). Integer >= 2.
+        inhibition_threshold: h, a classifier is not matched while its strength is below h times
+            the mean strength (0.25-0.35, L111; default 0.3). None disables inhibition (LCS0).
+        random_state: Seed or Generator; the same seed and inputs give the same run.
+
+    Attributes:
+        care_: ``(2, n_classifiers)`` int64, care masks of the two conditions (1 = symbol 0/1).
+        value_: ``(2, n_classifiers)`` int64, the condition bits where the mask is 1.
+        action_: ``(n_classifiers,)`` int64, the action messages.
+        strength_: ``(n_classifiers,)`` float64, Str(C).
+        message_list_: The message list the next :meth:`act` will extend and match.
+        match_set_: The match set of the last :meth:`act`.
+        n_cycles_: Cycles completed. ``ga_cycles_``: the cycles at which the GA ran.
+        n_covered_: Classifiers created by the cover detector and cover effector.
+        n_mutespec_: Mutespec applications.
+    """
+
+    _parameter_constraints: dict[str, tuple] = {
+        "n_classifiers": (Interval(2, None, integer=True),),
+        "message_length": (Interval(2, 62, integer=True),),
+        "tag_length": (Interval(1, 61, integer=True),),
+        "effector_length": (Interval(1, 61, integer=True),),
+        "internal_tag": (Interval(0, None, integer=True),),
+        "effector_tag": (Interval(0, None, integer=True),),
+        "message_list_length": (Interval(1, None, integer=True),),
+        "initial_strength": (Interval(0, None, low_open=True),),
+        "bid_coefficient": (Interval(0, 1, low_open=True),),
+        "bid_specificity_exponent": (Interval(0, None),),
+        "life_tax": (Interval(0, 1, high_open=True),),
+        "share_reinforcement": (Options((True, False)),),
+        "ga_trigger": (Options(("energy", "period")),),
+        "ga_period": (Interval(1, None, integer=True),),
+        "energy_window": (Interval(1, None, integer=True),),
+        "ga_max_period": (Options((None,)), Interval(1, None, integer=True)),
+        "ga_n_replaced": (Interval(1, None, integer=True),),
+        "crossover_probability": (Interval(0, 1),),
+        "mutation_probability": (Interval(0, 1),),
+        "hash_probability": (Interval(0, 1),),
+        "effector_fraction": (Interval(0, 1),),
+        "cover_effector_probability": (Interval(0, 1),),
+        "mutespec_threshold": (Options((None,)), Interval(0, None, low_open=True)),
+        "mutespec_min_samples": (Interval(2, None, integer=True),),
+        "inhibition_threshold": (Options((None,)), Interval(0, 1, high_open=True)),
+        "random_state": (RandomState(),),
+    }
+
+    def __init__(self, *, n_classifiers: int = 300, message_length: int = 6, tag_length: int = 2,
+                 effector_length: int = 4, internal_tag: int = INTERNAL_TAG, effector_tag: int = EFFECTOR_TAG,
+                 message_list_length: int = 1, initial_strength: float = 100.0, bid_coefficient: float = 0.1,
+                 bid_specificity_exponent: float = 0.0, life_tax: float = 0.005, share_reinforcement: bool = True,
+                 ga_trigger: str = "energy", ga_period: int = 500, energy_window: int = 50,
+                 ga_max_period: int | None = None, ga_n_replaced: int = 30, crossover_probability: float = 1.0,
+                 mutation_probability: float = 0.01, hash_probability: float = 0.33, effector_fraction: float = 0.5,
+                 cover_effector_probability: float = 0.1, mutespec_threshold: float | None = 1.25,
+                 mutespec_min_samples: int = 10, inhibition_threshold: float | None = 0.3,
+                 random_state: int | np.random.Generator | None = None) -> None:
+        self.n_classifiers = n_classifiers
+        self.message_length = message_length
+        self.tag_length = tag_length
+        self.effector_length = effector_length
+        self.internal_tag = internal_tag
+        self.effector_tag = effector_tag
+        self.message_list_length = message_list_length
+        self.initial_strength = initial_strength
+        self.bid_coefficient = bid_coefficient
+        self.bid_specificity_exponent = bid_specificity_exponent
+        self.life_tax = life_tax
+        self.share_reinforcement = share_reinforcement
+        self.ga_trigger = ga_trigger
+        self.ga_period = ga_period
+        self.energy_window = energy_window
+        self.ga_max_period = ga_max_period
+        self.ga_n_replaced = ga_n_replaced
+        self.crossover_probability = crossover_probability
+        self.mutation_probability = mutation_probability
+        self.hash_probability = hash_probability
+        self.effector_fraction = effector_fraction
+        self.cover_effector_probability = cover_effector_probability
+        self.mutespec_threshold = mutespec_threshold
+        self.mutespec_min_samples = mutespec_min_samples
+        self.inhibition_threshold = inhibition_threshold
+        self.random_state = random_state
+
+    @classmethod
+    def lcs0(cls, **params: Any) -> "ClassifierSystem":
+        """The basic LCS0: GA every ``ga_period`` cycles, no mutespec, no inhibition (§2)."""
+        return cls(**{"ga_trigger": "period", "mutespec_threshold": None, "inhibition_threshold": None, **params})
+
+    # ------------------------------------------------------------------ set-up
+
+    def reset(self, *, rules: Sequence[tuple[str, str, str]] | None = None) -> "ClassifierSystem":
+        """Validate the parameters, draw a random population (or load ``rules``) and empty ML.
+
+        Args:
+            rules: Optional ``(condition1, condition2, action)`` strings, one per classifier, all
+                given the initial strength; without it the population is random (L80).
+
+        Returns:
+            self.
+        """
+        self._validate()
+        k, n = self.message_length, self.n_classifiers
+        self.rng_ = np.random.default_rng(self.random_state)
+        self._full = (1 << k) - 1
+        self._payload_shift = k - self.tag_length
+        self._effector_shift = k - self.tag_length - self.effector_length
+        self._bit_weights = (1 << np.arange(k - 1, -1, -1)).astype(np.int64)
+        if rules is None:
+            care = self._random_masks(2 * n, 1.0 - self.hash_probability).reshape(2, n)
+            value = self.rng_.integers(0, 1 << k, size=(2, n), dtype=np.int64) & care
+            action = self._random_actions(n)
+        else:
+            if len(rules) != n:
+                raise MessageError(f"reset: {len(rules)} rules given for n_classifiers={n}")
+            parsed = [(parse_condition(c1, k), parse_condition(c2, k), parse_action(a, k)) for c1, c2, a in rules]
+            care = np.array([[p[0][0] for p in parsed], [p[1][0] for p in parsed]], dtype=np.int64)
+            value = np.array([[p[0][1] for p in parsed], [p[1][1] for p in parsed]], dtype=np.int64)
+            action = np.array([p[2] for p in parsed], dtype=np.int64)
+        self.care_ = care
+        self.value_ = value
+        self.action_ = action
+        self.strength_ = np.full(n, float(self.initial_strength))
+        self._care3 = self.care_[:, :, None]
+        self._value3 = self.value_[:, :, None]
+        self._is_effector = np.zeros(n, dtype=bool)
+        self._effector_code = np.zeros(n, dtype=np.int64)
+        self._bid_factor = np.full(n, float(self.bid_coefficient))
+        self._has_hash = np.zeros(n, dtype=bool)
+        self._reward_count = np.zeros(n, dtype=np.int64)
+        self._reward_mean = np.zeros(n)
+        self._reward_m2 = np.zeros(n)
+        self._reward_var = np.zeros(n)
+        self._mutespec_var = np.zeros(n)
+        self._n_var = 0
+        self._refresh(np.arange(n))
+        self.message_list_ = MessageList(_EMPTY, _EMPTY, [], 0)
+        self.match_set_: MatchSet | None = None
+        self._pending: tuple | None = None
+        self._energy: list[float] = []
+        self._since_ga = 0
+        self.n_cycles_ = 0
+        self.ga_cycles_: list[int] = []
+        self.n_covered_ = 0
+        self.n_mutespec_ = 0
+        return self
+
+    def _validate(self) -> None:
+        params = self.get_params()
+        validate(type(self).__name__, params, self._parameter_constraints)
+        k, tag = self.message_length, self.tag_length
+        name = type(self).__name__
+        if tag >= k:
+            raise MessageError(f"{name}: tag_length={tag} must be below message_length={k}")
+        if tag + self.effector_length > k:
+            raise MessageError(f"{name}: tag_length + effector_length = {tag + self.effector_length} "
+                               f"exceeds message_length={k}")
+        for field in ("internal_tag", "effector_tag"):
+            if params[field] >= 1 << tag:
+                raise MessageError(f"{name}: {field}={params[field]} does not fit in tag_length={tag} bits")
+        if self.internal_tag == self.effector_tag:
+            raise MessageError(f"{name}: internal_tag and effector_tag are both {self.effector_tag}")
+        if 2 * self.ga_n_replaced > self.n_classifiers:
+            raise MessageError(f"{name}: ga_n_replaced={self.ga_n_replaced} must be at most "
+                               f"n_classifiers // 2 = {self.n_classifiers // 2}")
+
+    def _random_masks(self, count: int, p_one: float) -> np.ndarray:
+        """``count`` k-bit integers whose bits are 1 with probability ``p_one``."""
+        bits = self.rng_.random((count, self.message_length)) < p_one
+        return bits.astype(np.int64) @ self._bit_weights
+
+    def _random_actions(self, count: int) -> np.ndarray:
+        """Random action messages: effector tag with probability ``effector_fraction``, else internal."""
+        tags = np.where(self.rng_.random(count) < self.effector_fraction, self.effector_tag, self.internal_tag)
+        rest = self.rng_.integers(0, 1 << self._payload_shift, size=count, dtype=np.int64)
+        return (tags.astype(np.int64) << self._payload_shift) | rest
+
+    def _refresh(self, rows: np.ndarray) -> None:
+        """Recompute the per-classifier caches of ``rows`` and clear their reward statistics."""
+        action = self.action_[rows]
+        tag = (action >> self._payload_shift) & ((1 << self.tag_length) - 1)
+        self._is_effector[rows] = tag == self.effector_tag
+        self._effector_code[rows] = (action >> self._effector_shift) & ((1 << self.effector_length) - 1)
+        care = self.care_[:, rows]
+        self._has_hash[rows] = (care[0] & care[1]) != self._full
+        if self.bid_specificity_exponent:
+            specificity = (np.bitwise_count(care[0]) + np.bitwise_count(care[1])) / (2 * self.message_length)
+            self._bid_factor[rows] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
+        self._n_var -= int(np.count_nonzero(self._reward_count[rows] >= 2))
+        self._reward_count[rows] = 0
+        self._reward_mean[rows] = 0.0
+        self._reward_m2[rows] = 0.0
+        self._reward_var[rows] = 0.0
+        self._mutespec_var[rows] = 0.0
+
+    def _write(self, rows: np.ndarray, care: np.ndarray, value: np.ndarray, action: np.ndarray,
+               strength: np.ndarray | float) -> None:
+        """Overwrite the classifiers at ``rows`` (the population size stays |CS|)."""
+        self.care_[:, rows] = care
+        self.value_[:, rows] = value & care
+        self.action_[rows] = action
+        self.strength_[rows] = strength
+        self._refresh(rows)
+        gone = set(rows.tolist())
+        posters = self.message_list_.posters
+        if any(gone.intersection(p) for p in posters):  # a replaced classifier can no longer be paid
+            posters[:] = [[i for i in p if i not in gone] for p in posters]
+
+    def _check_initialised(self) -> None:
+        if not hasattr(self, "strength_"):
+            raise NotInitialised(f"{type(self).__name__}: call reset() or step() first")
+
+    # ------------------------------------------------------------------ performance system
+
+    def act(self, messages: int | Sequence[int] | np.ndarray) -> int | None:
+        """Perceive, match, resolve the conflict among effector classifiers and run the auction.
+
+        Args:
+            messages: The tagged environment messages of this cycle (MLENV), as ``k``-bit ints.
+
+        Returns:
+            The executed motor command (the ``effector_length`` bits after the tag), or None when
+            no effector classifier matched (the effectors get no message this cycle).
+        """
+        if not hasattr(self, "strength_"):
+            self.reset()
+        if self._pending is not None:
+            raise MessageError(f"{type(self).__name__}.act: the previous cycle was not closed by learn()")
+        environment = self._environment_messages(messages)
+        posted = self.message_list_
+        message_list = MessageList(environment, posted.posted, posted.posters, posted.n_internal)
+        active = self.inhibition()
+        match_set = self.match(message_list, active)
+        if not self._matched_by_environment(match_set, active):
+            self.cover_detector(match_set)
+        action, effector_winners = self.resolve_conflict(match_set)
+        internal_winners = self.auction(match_set)
+        self.message_list_ = message_list
+        self.match_set_ = match_set
+        self._pending = (match_set, effector_winners, internal_winners)
+        return action
+
+    def _environment_messages(self, messages: int | Sequence[int] | np.ndarray) -> np.ndarray:
+        values = np.atleast_1d(np.asarray(messages))
+        if values.ndim != 1 or values.size == 0 or values.dtype.kind not in "iu":
+            raise MessageError(f"act: messages must be one or more integers, got {messages!r}")
+        values = values.astype(np.int64, copy=False)
+        if values.min() < 0 or values.max() > self._full:
+            raise MessageError(f"act: messages {values.tolist()} must be {self.message_length}-bit integers")
+        return values
+
+    def inhibition(self) -> np.ndarray | None:
+        """ICS dynamic inhibition (L111): the mask of classifiers with Str >= h * mean Str.
+
+        Returns None when inhibition is off (every classifier takes part).
+        """
+        if self.inhibition_threshold is None:
+            return None
+        strength = self.strength_
+        return strength >= self.inhibition_threshold * (strength.sum() / strength.size)
+
+    def match(self, message_list: MessageList, active: np.ndarray | None = None) -> MatchSet:
+        """Match every (active) classifier against every message in one vectorised expression.
+
+        A condition matches a message iff ``message & care == value``; a classifier is in the
+        match set iff each of its two conditions matches at least one message (L80, L351).
+        """
+        hits = (message_list.values & self._care3) == self._value3
+        matched = hits.any(axis=2).all(axis=0)
+        if active is not None:
+            matched &= active
+        classifiers = np.flatnonzero(matched)
+        is_effector = self._is_effector[classifiers]
+        return MatchSet(message_list, hits, classifiers, classifiers[is_effector], classifiers[~is_effector])
+
+    def _matched_by_environment(self, match_set: MatchSet, active: np.ndarray | None) -> bool:
+        """Whether some active classifier has both conditions matched by MLENV messages alone."""
+        n_environment = len(match_set.message_list.environment)
+        if n_environment == len(match_set.message_list):
+            return len(match_set) > 0
+        by_environment = match_set.hits[:, :, :n_environment].any(axis=2).all(axis=0)
+        if active is not None:
+            by_environment &= active
+        return bool(by_environment.any())
+
+    def _bids(self, classifiers: np.ndarray) -> np.ndarray:
+        """bid(C) = c_bid * spec(C)^beta * max(Str(C), 0) (§2.6.2, proposed)."""
+        return self._bid_factor[classifiers] * np.maximum(self.strength_[classifiers], 0.0)
+
+    def _roulette(self, weights: np.ndarray) -> int:
+        cumulative = np.cumsum(np.maximum(weights, _WEIGHT_FLOOR))
+        return int(np.searchsorted(cumulative, self.rng_.random() * cumulative[-1], side="right"))
+
+    def resolve_conflict(self, match_set: MatchSet) -> tuple[int | None, np.ndarray]:
+        """Conflict resolution (L81): choose the action by a bid-proportional roulette over MS-eff.
+
+        Every MS-eff classifier proposing the chosen motor command posts to MLEFF; the conflicting
+        ones are discarded (box 2.4 step 7).
+
+        Returns:
+            ``(action, winners)``: the motor command (None if MS-eff is empty) and the MLEFF posters.
+        """
+        effector = match_set.effector
+        if effector.size == 0:
+            return None, _EMPTY
+        codes = self._effector_code[effector]
+        if effector.size == 1:
+            return int(codes[0]), effector
+        action = codes[self._roulette(self._bids(effector))]
+        return int(action), effector[codes == action]
+
+    def auction(self, match_set: MatchSet) -> np.ndarray:
+        """The auction (L81): draw |MLI| classifiers of MS-int without replacement, in proportion to bid.
+
+        If MS-int has no more classifiers than the message list holds, all of them post.
+        """
+        internal = match_set.internal
+        capacity = self.message_list_length
+        if internal.size <= capacity:
+            return internal
+        bids = np.maximum(self._bids(internal), _WEIGHT_FLOOR)
+        if capacity == 1:
+            return internal[[self._roulette(bids)]]
+        keys = np.log(self.rng_.random(internal.size)) / bids  # Efraimidis-Spirakis weighted sampling
+        return internal[np.argpartition(-keys, capacity - 1)[:capacity]]
+
+    # ------------------------------------------------------------------ credit apportionment
+
+    def learn(self, reinforcement: float | None) -> None:
+        """Close the cycle opened by :meth:`act`: bucket brigade, reinforcement, tax, rule discovery.
+
+        Args:
+            reinforcement: The trainer's reinforcement for the executed action (reward > 0,
+                punishment < 0). None means the module is frozen (L207): it posts its messages
+                and keeps performing, but no strength, tax or rule changes.
+        """
+        if self._pending is None:
+            raise MessageError(f"{type(self).__name__}.learn: no cycle is open; call act() first")
+        match_set, effector_winners, internal_winners = self._pending
+        self._pending = None
+        if reinforcement is not None:
+            reinforcement = float(reinforcement)
+            if not np.isfinite(reinforcement):
+                raise MessageError(f"learn: reinforcement must be finite, got {reinforcement}")
+            self.bucket_brigade(match_set, np.concatenate((effector_winners, internal_winners)))
+            self.reinforce(reinforcement, effector_winners)
+            self.tax()
+        self.message_list_ = self._post(internal_winners, effector_winners)
+        self.n_cycles_ += 1
+        if reinforcement is not None:
+            self._discover_rules()
+
+    def step(self, messages: int | Sequence[int] | np.ndarray, execute: Callable[[int | None], float | None], *,
+             learning: bool = True) -> tuple[int | None, float | None]:
+        """One cycle: perceive ``messages`` -> match -> auction -> act -> reinforcement -> learning.
+
+        Args:
+            messages: This cycle's environment messages (see :meth:`act`).
+            execute: Called with the chosen motor command (or None); it performs the action and
+                returns the trainer's reinforcement (None = no trainer this cycle).
+            learning: False runs the cycle frozen (performance only, L207).
+
+        Returns:
+            ``(action, reinforcement)``.
+        """
+        action = self.act(messages)
+        reinforcement = execute(action)
+        self.learn(reinforcement if learning else None)
+        return action, reinforcement
+
+    def bucket_brigade(self, match_set: MatchSet, winners: np.ndarray) -> None:
+        """Winners pay their bids to the classifiers whose messages matched their conditions (L86).
+
+        A winner's bid is split equally among the distinct messages matching its conditions; the
+        share of a posted message is split among its posters, the share of an environment
+        message is lost (§2.6.2, proposed).
+        """
+        if winners.size == 0:
+            return
+        bids = self._bids(winners)
+        self.strength_[winners] -= bids
+        message_list = match_set.message_list
+        n_environment = len(message_list.environment)
+        if len(message_list) == n_environment:
+            return
+        supplied = match_set.hits[:, winners, n_environment:].any(axis=0)
+        n_matching = match_set.hits[:, winners, :].any(axis=0).sum(axis=1)
+        payments = (bids / n_matching) @ supplied
+        for posters, payment in zip(message_list.posters, payments.tolist()):
+            if payment and posters:
+                self.strength_[posters] += payment / len(posters)
+
+    def reinforce(self, reinforcement: float, classifiers: np.ndarray) -> None:
+        """Give the trainer's reinforcement to the classifiers whose messages selected the action.
+
+        Also records each one's reward R_C(t) for mutespec's variance (Welford's running formula).
+        """
+        if classifiers.size == 0:
+            return
+        reward = reinforcement / classifiers.size if self.share_reinforcement else reinforcement
+        self.strength_[classifiers] += reward
+        if self.mutespec_threshold is None:
+            return
+        count = self._reward_count[classifiers] + 1
+        mean = self._reward_mean[classifiers]
+        delta = reward - mean
+        mean = mean + delta / count
+        m2 = self._reward_m2[classifiers] + delta * (reward - mean)
+        self._reward_count[classifiers] = count
+        self._reward_mean[classifiers] = mean
+        self._reward_m2[classifiers] = m2
+        variance = m2 / count
+        self._n_var += int(np.count_nonzero(count == 2))
+        self._reward_var[classifiers] = variance
+        eligible = (count >= self.mutespec_min_samples) & self._has_hash[classifiers]
+        self._mutespec_var[classifiers] = np.where(eligible, variance, 0.0)
+
+    def tax(self) -> None:
+        """Life tax (L86): every classifier loses ``life_tax`` of its strength each cycle."""
+        if self.life_tax:
+            self.strength_ *= 1.0 - self.life_tax
+
+    def _post(self, internal_winners: np.ndarray, effector_winners: np.ndarray) -> MessageList:
+        """The next cycle's MLI and MLEFF, each message kept once with the list of its posters."""
+        values: list[int] = []
+        posters: list[list[int]] = []
+        n_internal = 0
+        for winners in (internal_winners, effector_winners):
+            if winners.size:
+                messages = self.action_[winners]
+                if winners.size == 1 or (messages == messages[0]).all():
+                    values.append(int(messages[0]))
+                    posters.append(winners.tolist())
+                else:
+                    distinct, which = np.unique(messages, return_inverse=True)
+                    values.extend(distinct.tolist())
+                    posters.extend(winners[which == j].tolist() for j in range(distinct.size))
+            if winners is internal_winners:
+                n_internal = len(values)
+        posted = np.array(values, dtype=np.int64) if values else _EMPTY
+        return MessageList(_EMPTY, posted, posters, n_internal)
+
+    # ------------------------------------------------------------------ rule discovery
+
+    def _discover_rules(self) -> None:
+        self.cover_effector()
+        self._since_ga += 1
+        if self.ga_trigger == "period":
+            due = self._since_ga >= self.ga_period
+        else:
+            due = self.energy_steady_state() or (
+                self.ga_max_period is not None and self._since_ga >= self.ga_max_period)
+        if due:
+            self.ga()
+        self.mutespec()
+
+    def energy_steady_state(self) -> bool:
+        """Record E_LCS(t) = sum of strengths and test the ICS steady state (L98-L102).
+
+        Steady state: the last k energies all lie within [min, max] of the k energies before them
+        (k = ``energy_window``); the window restarts after every GA call.
+        """
+        energy = self._energy
+        energy.append(float(self.strength_.sum()))
+        k = self.energy_window
+        if len(energy) > 2 * k:
+            del energy[0]
+        if len(energy) < 2 * k:
+            return False
+        older, recent = energy[:k], energy[k:]
+        return min(recent) >= min(older) and max(recent) <= max(older)
+
+    def ga(self) -> None:
+        """The GA (L90-L95): the m strongest are mated at random, crossed at one point (Pc) and
+        mutated (Pm); their m offspring replace the m weakest. Offspring start with the mean
+        strength of their parents (proposed)."""
+        m, k = self.ga_n_replaced, self.message_length
+        order = np.argsort(self.strength_, kind="stable")
+        weakest, strongest = order[:m], order[-m:]
+        mothers = self.rng_.permutation(strongest)
+        fathers = np.roll(mothers, 1) if m % 2 else mothers[np.arange(m) ^ 1]
+        genome = self._genomes(mothers)
+        partner = self._genomes(fathers)
+        cut = self.rng_.integers(1, 3 * k, size=m)
+        crossed = self.rng_.random(m) < self.crossover_probability
+        pair_cut = np.where(crossed, cut, 3 * k)
+        if m % 2 == 0:  # both children of a pair use the pair's cut point
+            pair_cut[1::2] = pair_cut[0::2]
+        take_partner = np.arange(3 * k) >= pair_cut[:, None]
+        child = np.where(take_partner, partner, genome)
+        self._mutate(child)
+        care, value, action = self._pack(child)
+        strength = (self.strength_[mothers] + self.strength_[fathers]) / 2.0
+        self._write(weakest, care, value, action, strength)
+        self.ga_cycles_.append(self.n_cycles_)
+        self._since_ga = 0
+        self._energy.clear()
+
+    def _genomes(self, rows: np.ndarray) -> np.ndarray:
+        """Symbol arrays ``(len(rows), 3k)``: conditions over {0, 1, 2=#}, then the action bits."""
+        shifts = np.arange(self.message_length - 1, -1, -1)
+        care = (self.care_[:, rows, None] >> shifts) & 1
+        value = (self.value_[:, rows, None] >> shifts) & 1
+        conditions = np.where(care == 1, value, 2)
+        action = (self.action_[rows, None] >> shifts) & 1
+        return np.concatenate((conditions[0], conditions[1], action), axis=1).astype(np.int8)
+
+    def _pack(self, genome: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        k, w = self.message_length, self._bit_weights
+        conditions = np.stack((genome[:, :k], genome[:, k : 2 * k]))
+        care = (conditions != 2).astype(np.int64) @ w
+        value = (conditions == 1).astype(np.int64) @ w
+        return care, value, genome[:, 2 * k :].astype(np.int64) @ w
+
+    def _mutate(self, genome: np.ndarray) -> None:
+        """Mutation in place: a condition symbol becomes one of the other two, an action bit flips."""
+        k = self.message_length
+        flip = self.rng_.random(genome.shape) < self.mutation_probability
+        shift = self.rng_.integers(1, 3, size=genome.shape).astype(np.int8)
+        conditions = genome[:, : 2 * k]
+        conditions[flip[:, : 2 * k]] = ((conditions + shift[:, : 2 * k]) % 3)[flip[:, : 2 * k]]
+        actions = genome[:, 2 * k :]
+        actions[flip[:, 2 * k :]] ^= 1
+
+    def cover_detector(self, match_set: MatchSet) -> int:
+        """Cover detector (L95): no classifier is matched by MLENV, so create one that is.
+
+        Each condition copies a random environment message with each symbol turned into ``#``
+        with probability p_#; the action is random. The newcomer replaces the weakest classifier
+        outside the match set, gets the mean strength and joins this cycle's match set.
+
+        Returns:
+            The index of the new classifier.
+        """
+        environment = match_set.message_list.environment
+        messages = environment[self.rng_.integers(0, environment.size, size=2)]
+        care = self._random_masks(2, 1.0 - self.hash_probability)
+        strength = self.strength_.copy()
+        strength[match_set.classifiers] = np.inf
+        row = np.array([int(np.argmin(strength))])
+        self._write(row, care[:, None], (messages & care)[:, None], self._random_actions(1), self.strength_.mean())
+        self.n_covered_ += 1
+        r = int(row[0])
+        match_set.hits[:, r, :] = (match_set.message_list.values & self.care_[:, r, None]) == self.value_[:, r, None]
+        match_set.classifiers = np.append(match_set.classifiers, r)
+        if self._is_effector[r]:
+            match_set.effector = np.append(match_set.effector, r)
+        else:
+            match_set.internal = np.append(match_set.internal, r)
+        return r
+
+    def cover_effector(self) -> int | None:
+        """Cover effector (L95): with probability P_ce, if some motor command cannot be produced by
+        any active classifier, create one that produces it, with random conditions. It replaces
+        the weakest classifier and gets the mean strength.
+
+        Returns:
+            The index of the new classifier, or None.
+        """
+        if self.rng_.random() >= self.cover_effector_probability:
+            return None
+        producers = self._is_effector
+        active = self.inhibition()
+        if active is not None:
+            producers = producers & active
+        n_commands = 1 << self.effector_length
+        missing = np.flatnonzero(np.bincount(self._effector_code[producers], minlength=n_commands) == 0)
+        if missing.size == 0:
+            return None
+        command = int(missing[self.rng_.integers(0, missing.size)])
+        care = self._random_masks(2, 1.0 - self.hash_probability)
+        value = self.rng_.integers(0, 1 << self.message_length, size=2, dtype=np.int64)
+        padding = int(self.rng_.integers(0, 1 << self._effector_shift))
+        action = (((self.effector_tag << self.effector_length) | command) << self._effector_shift) | padding
+        row = np.array([int(np.argmin(self.strength_))])
+        self._write(row, care[:, None], value[:, None], np.array([action]), self.strength_.mean())
+        self.n_covered_ += 1
+        return int(row[0])
+
+    def mutespec(self) -> int | None:
+        """Mutespec (L105-L108): specialise the oscillating classifier with the highest variance.
+
+        A classifier oscillates when the variance of the rewards it received is at least r times
+        the mean variance over classifiers with two or more rewards. One ``#`` of its conditions,
+        drawn uniformly, becomes 0 in one offspring and 1 in the other; the parent stays, the
+        offspring replace the two weakest other classifiers and inherit the parent's strength.
+
+        Returns:
+            The parent's index, or None when no classifier oscillates.
+        """
+        if self.mutespec_threshold is None or self._n_var == 0:
+            return None
+        parent = int(np.argmax(self._mutespec_var))
+        variance = self._mutespec_var[parent]
+        if variance <= 0.0 or variance < self.mutespec_threshold * self._reward_var.sum() / self._n_var:
+            return None
+        care = self.care_[:, parent].copy()
+        hashes = [(c, b) for c in (0, 1) for b in range(self.message_length) if not (int(care[c]) >> b) & 1]
+        condition, bit = hashes[int(self.rng_.integers(0, len(hashes)))]
+        care[condition] |= 1 << bit
+        value = np.repeat(self.value_[:, parent, None], 2, axis=1)
+        value[condition, 1] |= 1 << bit
+        strength = self.strength_.copy()
+        strength[parent] = np.inf
+        rows = np.argpartition(strength, 1)[:2]
+        parent_strength = self.strength_[parent]
+        self._write(rows, np.repeat(care[:, None], 2, axis=1), value, np.repeat(self.action_[parent], 2),
+                    parent_strength)
+        self._refresh(np.array([parent]))
+        self.n_mutespec_ += 1
+        return parent
+
+    # ------------------------------------------------------------------ inspection
+
+    def classifiers(self) -> list[tuple[str, str, str, float]]:
+        """The population as ``(condition1, condition2, action, strength)`` strings, for reading."""
+        self._check_initialised()
+        k = self.message_length
+        return [(condition_string(self.care_[0, i], self.value_[0, i], k),
+                 condition_string(self.care_[1, i], self.value_[1, i], k),
+                 format(int(self.action_[i]), f"0{k}b"), float(self.strength_[i]))
+                for i in range(self.n_classifiers)]
