@@ -144,6 +144,17 @@ class Automaton(Behavior):
         self._fitted = True
         return self
 
+    def use_trees(self, trees) -> "Automaton":
+        """Install compiled trees (from a library file) in place of fitting; returns self."""
+        self.learner.set_trees(trees, self.encoder)
+        self._fitted = True
+        return self
+
+    @property
+    def fitted(self) -> bool:
+        """True once the classifiers were built (by :meth:`fit` or :meth:`use_trees`)."""
+        return self._fitted
+
     def transition(self, state: str, vector: Mapping[str, Any]) -> str:
         """T(f, S): the next state; with no examples, stay."""
         if not self._fitted:

@@ -45,33 +45,35 @@ class TransitionLearner:
         return {"stateless": self.stateless, "max_depth": self.max_depth, "min_samples_leaf": self.min_samples_leaf,
                 "ccp_alpha": self.ccp_alpha, "decision": self.decision, "random_state": self.random_state}
 
-    def _tree_params(self) -> dict[str, Any]:
+    def tree_params(self) -> dict[str, Any]:
+        """The parameters passed on to each :class:`TransitionTree`."""
         return {"max_depth": self.max_depth, "min_samples_leaf": self.min_samples_leaf,
                 "ccp_alpha": self.ccp_alpha, "random_state": self.random_state}
 
-    def _validate(self) -> None:
+    def validate(self) -> None:
+        """Raise ValueError naming the first parameter outside its allowed values."""
         if not isinstance(self.stateless, bool):
             raise ValueError(f"stateless must be a bool, got {self.stateless!r}")
         if self.decision not in DECISIONS:
             raise ValueError(f"decision must be one of {DECISIONS}, got {self.decision!r}")
-        check_params(self._tree_params())
+        check_params(self.tree_params())
 
     def fit(self, examples: Sequence[Example], encoder: Encoder) -> "TransitionLearner":
         """Fit one tree per state that has examples (one shared tree if stateless); returns self."""
-        self._validate()
+        self.validate()
         self.encoder_ = encoder
         groups: dict[str, tuple[list, list]] = {}
         for e in examples:
             X, y = groups.setdefault(SHARED if self.stateless else e.state, ([], []))
             X.append(encoder.encode(e.features))
             y.append(e.next_state)
-        self.trees_ = {s: TransitionTree(**self._tree_params()).fit(X, y) for s, (X, y) in sorted(groups.items())}
+        self.trees_ = {s: TransitionTree(**self.tree_params()).fit(X, y) for s, (X, y) in sorted(groups.items())}
         self.rng_ = np.random.default_rng(self.random_state)
         return self
 
     def set_trees(self, trees: Mapping[str, TransitionTree], encoder: Encoder) -> "TransitionLearner":
         """Install already compiled trees (from a library file) instead of fitting."""
-        self._validate()
+        self.validate()
         self.encoder_ = encoder
         self.trees_ = dict(trees)
         self.rng_ = np.random.default_rng(self.random_state)

@@ -1,0 +1,1 @@
+"""Benchmarks behind ``hfa bench NAME``: each module's ``run(*, repeats, progress)`` returns its figures."""

@@ -1,0 +1,111 @@
+"""Speed and range of the stereo vision: ``hfa bench vision``, and ``rtf_vision`` for ``benchmarks.sim``.
+
+``rtf_vision`` is the real-time factor of the whole simulation (physics, gait, vision at 10 Hz)
+while a feature-driven servo finds and approaches the ball from start pose 2 (facing away), so
+the run mixes searching (both cameras, full views) and tracking (master, small windows). The
+baseline is the same run with the vision switched off (one frame per ten simulated seconds).
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+
+import pybullet as p
+from tqdm import tqdm
+
+from hfa.world import Motion
+from humanoid.camera import Window, render, stereo_head_poses
+from humanoid.field import build_field
+from humanoid.vision import StereoVision
+
+EYE_M = 0.36
+EPISODE_S = 20.0
+
+
+def _servo(features) -> Motion:
+    """A fixed visual servo on the features only: turn toward the ball, walk when it is centred."""
+    if not features["ball_visible"]:
+        return Motion.LEFT
+    if features["ball_x"] < 240:
+        return Motion.LEFT
+    if features["ball_x"] > 400:
+        return Motion.RIGHT
+    return Motion.FORWARD
+
+
+def _episode_rtf(vision_hz: float, seed: int) -> tuple[float, float]:
+    """Real-time factor of one servo episode, and the closest distance to the ball it reached."""
+    from humanoid.world import HumanoidWorld
+
+    world = HumanoidWorld(vision_hz=vision_hz, seed=seed)
+    try:
+        world.reset(seed=seed, options={"start": 2})
+        closest_m = world.ball_distance_m()
+        t0 = time.perf_counter()
+        while world.time_s < EPISODE_S - 1e-9 and not world.reached() and not world.fallen():
+            world.body.locomote(_servo(world.observe()))
+            world.tick()
+            closest_m = min(closest_m, world.ball_distance_m())
+        return world.time_s / (time.perf_counter() - t0), closest_m
+    finally:
+        world.close()
+
+
+def rtf_vision(*, repeats: int, progress: bool) -> dict:
+    """Real-time factor with vision at 10 Hz and without (baseline), medians of ``repeats`` episodes."""
+    with_vision, without, closest = [], [], []
+    for k in tqdm(range(repeats), desc="rtf_vision", disable=not progress, file=None):
+        rtf, closest_m = _episode_rtf(10.0, seed=k)
+        with_vision.append(rtf)
+        closest.append(closest_m)
+        without.append(_episode_rtf(0.1, seed=k)[0])
+    return {
+        "rtf_vision": round(statistics.median(with_vision), 1),
+        "rtf_vision_baseline_no_vision": round(statistics.median(without), 1),
+        "rtf_vision_ratio": round(statistics.median(with_vision) / statistics.median(without), 3),
+        "rtf_vision_closest_m": round(statistics.median(closest), 3),
+    }
+
+
+def _ms_per_frame(client_id: int, pose, window: Window, n: int) -> float:
+    t0 = time.perf_counter()
+    for _ in range(n):
+        render(client_id, pose, window)
+    return (time.perf_counter() - t0) / n * 1000
+
+
+def _detection_range_m(client_id: int, vision: StereoVision) -> float:
+    """The farthest distance (0.25 m steps) at which the full view finds the ball at every bearing in view."""
+    reached = 0.0
+    for d in [0.5 + 0.25 * i for i in range(19)]:
+        for offset in (-0.7, -0.35, 0.0, 0.35, 0.7):
+            poses = stereo_head_poses(-d * math.cos(0.4), -d * math.sin(0.4), 0.4 + offset, height_m=EYE_M)
+            if vision.sense(client_id, poses).blob is None:
+                return reached
+        reached = d
+    return reached
+
+
+def run(*, repeats: int, progress: bool) -> dict:
+    """Figures for docs/humanoid-vision.md: ms per frame by resolution, windowed frames, range."""
+    client = p.connect(p.DIRECT)
+    try:
+        build_field(client, ball_height_m=EYE_M)
+        pose = stereo_head_poses(-1.4, 0.0, 0.0, height_m=EYE_M)["left"]
+        out = {}
+        default = StereoVision()
+        for width in tqdm((default.render_width_px, 160, 320, 640), desc="resolutions", disable=not progress):
+            n = max(3, 2000 // width)
+            out[f"ms_per_frame_{width}"] = round(statistics.median(_ms_per_frame(client, pose, Window.full(width), n) for _ in range(repeats)), 3)
+        side = default.window_px
+        window = Window(320 - 56, 240 - 56, 320 + 56, 240 + 56, side, side)
+        out["ms_per_window_frame"] = round(statistics.median(_ms_per_frame(client, pose, window, 50) for _ in range(repeats)), 3)
+        out["window_to_full_ratio"] = round(out["ms_per_window_frame"] / out[f"ms_per_frame_{default.render_width_px}"], 3)
+        for noise_sd in (0.0, 10.0, 20.0):
+            vision = StereoVision(windowed=False, noise_sd=noise_sd, seed=0)
+            out[f"detection_range_m_noise_{noise_sd:g}"] = _detection_range_m(client, vision)
+    finally:
+        p.disconnect(client)
+    return out
