@@ -56,7 +56,7 @@ def _episode_rtf(vision_hz: float, seed: int) -> tuple[float, float]:
 def rtf_vision(*, repeats: int, progress: bool) -> dict:
     """Real-time factor with vision at 10 Hz and without (baseline), medians of ``repeats`` episodes."""
     with_vision, without, closest = [], [], []
-    for k in tqdm(range(repeats), desc="rtf_vision", disable=not progress, file=None):
+    for k in tqdm(range(repeats), desc="rtf_vision", disable=not progress):
         rtf, closest_m = _episode_rtf(10.0, seed=k)
         with_vision.append(rtf)
         closest.append(closest_m)
@@ -77,13 +77,15 @@ def _ms_per_frame(client_id: int, pose, window: Window, n: int) -> float:
 
 
 def _detection_range_m(client_id: int, vision: StereoVision) -> float:
-    """The farthest distance (0.25 m steps) at which the full view finds the ball at every bearing in view."""
+    """The farthest distance (0.25 m steps) at which the full view finds the ball at every bearing
+    in view and every head height within 2 cm of the ball's (as the gait sways the head)."""
     reached = 0.0
     for d in [0.5 + 0.25 * i for i in range(19)]:
-        for offset in (-0.7, -0.35, 0.0, 0.35, 0.7):
-            poses = stereo_head_poses(-d * math.cos(0.4), -d * math.sin(0.4), 0.4 + offset, height_m=EYE_M)
-            if vision.sense(client_id, poses).blob is None:
-                return reached
+        for offset in (-0.7, -0.47, -0.23, 0.0, 0.23, 0.47, 0.7):
+            for height_m in (EYE_M - 0.02, EYE_M, EYE_M + 0.02):
+                poses = stereo_head_poses(-d * math.cos(0.4), -d * math.sin(0.4), 0.4 + offset, height_m=height_m)
+                if vision.sense(client_id, poses).blob is None:
+                    return reached
         reached = d
     return reached
 

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
+from humanoid.quat import rotation_matrix, yaw_quat_wxyz
+
 NATIVE_WIDTH_PX = 640
 NATIVE_HEIGHT_PX = 480
 HFOV_RAD = math.pi / 2
@@ -25,29 +27,13 @@ NEAR_M = 0.01
 FAR_M = 12.0
 
 
-def rotation_wxyz(quat_wxyz) -> np.ndarray:
-    """The 3x3 rotation matrix of a unit quaternion given as ``(w, x, y, z)``."""
-    w, x, y, z = (float(v) for v in quat_wxyz)
-    n = math.sqrt(w * w + x * x + y * y + z * z)
-    if not n > 1e-9:
-        raise ValueError(f"quaternion {quat_wxyz!r} has no direction")
-    w, x, y, z = w / n, x / n, y / n, z / n
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
-
 def stereo_head_poses(x_m: float, y_m: float, yaw_rad: float, *, height_m: float, baseline_m: float = BASELINE_M) -> dict:
     """Poses of a level stereo head at ``(x_m, y_m, height_m)`` looking along ``yaw_rad``.
 
     For looking at the field without a robot (tests, views of a pose); returns
     ``{"left": (pos, quat_wxyz), "right": (pos, quat_wxyz)}`` like ``Robot.camera_poses``.
     """
-    quat = (math.cos(yaw_rad / 2), 0.0, 0.0, math.sin(yaw_rad / 2))
+    quat = tuple(yaw_quat_wxyz(yaw_rad))
     left = np.array([-math.sin(yaw_rad), math.cos(yaw_rad), 0.0]) * baseline_m / 2
     centre = np.array([x_m, y_m, height_m], dtype=float)
     return {"left": (tuple(centre + left), quat), "right": (tuple(centre - left), quat)}
@@ -90,7 +76,7 @@ class Window:
 def view_matrix(pose) -> list[float]:
     """pybullet's view matrix for a camera pose (x forward, y left, z up)."""
     pos, quat = pose
-    R = rotation_wxyz(quat)
+    R = rotation_matrix(quat)
     eye = np.asarray(pos, dtype=float)
     return p.computeViewMatrix(eye.tolist(), (eye + R[:, 0]).tolist(), R[:, 2].tolist())
 
@@ -122,7 +108,7 @@ def render(client_id: int, pose, window: Window) -> np.ndarray:
 def project(point_m, pose) -> tuple[float, float] | None:
     """Native pixel ``(u, v)`` of a world point seen from ``pose``; None if it is behind the camera."""
     pos, quat = pose
-    local = rotation_wxyz(quat).T @ (np.asarray(point_m, dtype=float) - np.asarray(pos, dtype=float))
+    local = rotation_matrix(quat).T @ (np.asarray(point_m, dtype=float) - np.asarray(pos, dtype=float))
     if local[0] <= NEAR_M:
         return None
     return (NATIVE_WIDTH_PX / 2 - FOCAL_PX * local[1] / local[0], NATIVE_HEIGHT_PX / 2 - FOCAL_PX * local[2] / local[0])
