@@ -11,6 +11,7 @@ from contextlib import ExitStack
 from typing import Any, Callable
 
 import joblib
+from rich.console import Console
 from rich.progress import Progress
 
 
@@ -33,7 +34,7 @@ def run_trials(fn: Callable[..., Any], n_trials: int, *, seed: int = 0, n_jobs: 
         return []
     seeds = [seed + i for i in range(n_trials)]
     jobs = (joblib.delayed(fn)(s, **kwargs) for s in seeds)
-    with Progress(disable=not progress, transient=True) as bar, ExitStack() as stack:
+    with Progress(console=Console(stderr=True), disable=not progress, transient=True) as bar, ExitStack() as stack:
         if scheduler is not None:
             from dask.distributed import Client
 
