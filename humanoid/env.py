@@ -1,0 +1,131 @@
+"""``humanoid/BallServo-v0``: the paper's visual-servoing task as a Gymnasium environment.
+
+The same :class:`~humanoid.world.HumanoidWorld` the automata run in: an action starts one of the
+atomic behaviours (walk_forward, turn_left, turn_right, stop) exactly as an automaton's transition
+would, and the observation is the vision features.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from hfa.behaviors.atomic import make_atomic
+from humanoid.camera import NATIVE_HEIGHT_PX, NATIVE_WIDTH_PX, Window, render
+from humanoid.field import START_POSES
+from humanoid.vision import MASTER, NOT_MEASURED_M, NOT_VISIBLE_X_PX, StereoVision
+from humanoid.world import HumanoidWorld
+
+ACTIONS = ("walk_forward", "turn_left", "turn_right", "stop")
+"""Action ``i`` runs the atomic behaviour ``ACTIONS[i]``."""
+
+_BOUNDS = {
+    "ball_x": (NOT_VISIBLE_X_PX, NATIVE_WIDTH_PX),
+    "ball_size": (0.0, NATIVE_WIDTH_PX * NATIVE_HEIGHT_PX),
+    "ball_distance_m": (NOT_MEASURED_M, np.inf),
+}
+
+
+class BallServoEnv(gym.Env):
+    """Find the ball on its pillar and walk to within 15 cm of it.
+
+    Observations are a Dict of the vision features: continuous ones as float32 Boxes of shape
+    (1,), categorical ones as Discrete indices into their values (``camera``: 0 master, 1 slave,
+    2 none). The reward is 1 on the tick the robot reaches the ball, else 0; the episode
+    terminates on reaching the ball or falling, and is truncated after ``time_limit_s``.
+
+    Args:
+        start: Start pose (1, 2, 3 or ``(x, y, yaw)``); None draws one of the three per episode.
+            ``reset(options={"start": ...})`` overrides it for one episode.
+        time_limit_s: Simulated seconds before truncation.
+        noise_sd: Image noise of the cameras (0..255 intensity units).
+        servo_noise: Passed to the robot.
+        render_mode: None or ``"rgb_array"`` (the master camera's view, 320x240).
+
+    Version History:
+        v0: initial version.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(self, *, start=None, time_limit_s: float = 60.0, noise_sd: float = 0.0, servo_noise: bool = False, render_mode: str | None = None):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
+        if not isinstance(time_limit_s, (int, float)) or not time_limit_s > 0:
+            raise ValueError(f"time_limit_s must be a positive number, got {time_limit_s!r}")
+        self.start = start
+        self.time_limit_s = float(time_limit_s)
+        self.render_mode = render_mode
+        self.world = HumanoidWorld(vision=StereoVision(noise_sd=noise_sd), servo_noise=servo_noise)
+        self.action_space = spaces.Discrete(len(ACTIONS))
+        self.observation_space = spaces.Dict(
+            {
+                f.name: spaces.Discrete(len(f.values))
+                if f.kind == "categorical"
+                else spaces.Box(*_BOUNDS[f.name], shape=(1,), dtype=np.float32)
+                for f in self.world.features
+            }
+        )
+        self._behavior = None
+        self._needs_reset = True
+
+    def _observation(self) -> dict[str, Any]:
+        values = self.world.observe()
+        out = {}
+        for f in self.world.features:
+            v = values[f.name]
+            out[f.name] = f.values.index(v) if f.kind == "categorical" else np.array([v], dtype=np.float32)
+        return out
+
+    def _info(self) -> dict[str, Any]:
+        return {"time_s": self.world.time_s, "ball_distance_m": self.world.ball_distance_m(), "fallen": self.world.fallen()}
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Start an episode; the same seed gives the same episode."""
+        super().reset(seed=seed)
+        options = dict(options or {})
+        start = options.pop("start", self.start)
+        if options:
+            raise ValueError(f"reset options: unknown keys {sorted(options)}; known: ['start']")
+        if start is None:
+            start = int(self.np_random.choice(sorted(START_POSES)))
+        self.world.reset(seed=int(self.np_random.integers(2**32)), options={"start": start})
+        self._behavior = None
+        self._needs_reset = False
+        return self._observation(), self._info()
+
+    def step(self, action):
+        """Run ``ACTIONS[action]`` for one tick (0.1 s)."""
+        if self._needs_reset:
+            raise gym.error.ResetNeeded("call reset() before step()")
+        if not self.action_space.contains(action):
+            raise ValueError(f"action must be an int in [0, {len(ACTIONS)}), got {action!r}")
+        name = ACTIONS[int(action)]
+        if self._behavior is None or self._behavior.name != name:
+            if self._behavior is not None:
+                self._behavior.stop(self.world)
+            self._behavior = make_atomic(name)
+            self._behavior.start(self.world)
+        else:
+            self._behavior.pulse(self.world)
+        self.world.tick()
+        reached = self.world.reached()
+        terminated = reached or self.world.fallen()
+        truncated = not terminated and self.world.time_s >= self.time_limit_s - 1e-9
+        return self._observation(), float(reached), terminated, truncated, self._info()
+
+    def render(self):
+        """The master camera's view as an RGB array (``render_mode="rgb_array"``)."""
+        if self.render_mode != "rgb_array":
+            return None
+        return render(self.world.client_id, self.world.robot.camera_poses()[MASTER], Window.full(320))
+
+    def close(self):
+        """Release the physics client; safe to call twice."""
+        self.world.close()
+
+
+gym.register(id="humanoid/BallServo-v0", entry_point="humanoid.env:BallServoEnv")

@@ -1,0 +1,125 @@
+"""The simulated experiment as an :class:`hfa.world.World`: the robot on the field, seeing by vision.
+
+The world owns a headless pybullet client, the field and the robot. A tick runs several physics
+steps (the robot's side, then ``p.stepSimulation``); the stereo head looks at 10 Hz of simulated
+time, and :meth:`HumanoidWorld.observe` returns its latest report. Nothing from ground truth
+reaches the features: the pose and the success test are for evaluation only.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+import numpy as np
+import pybullet as p
+
+from hfa.features import Feature
+from hfa.world import World
+from humanoid.field import Field, build_field, start_pose
+from humanoid.robot import Robot
+from humanoid.vision import Sighting, StereoVision
+
+
+class HumanoidWorld(World):
+    """The KHR-3HV on the paper's field.
+
+    Args:
+        tick_s: Simulated seconds per tick (a whole number of physics steps).
+        vision_hz: Vision frames per simulated second.
+        vision: The stereo detector (default: :class:`StereoVision` with its defaults).
+        servo_noise: Passed to the robot.
+        lesions: Passed to the robot.
+        ball_height_m: Height of the ball's centre; None puts it at the robot's camera height.
+        seed: Seed used when :meth:`reset` gets none.
+    """
+
+    def __init__(self, *, tick_s: float = 0.1, vision_hz: float = 10.0, vision: StereoVision | None = None, servo_noise: bool = False, lesions=None, ball_height_m: float | None = None, seed=None):
+        if not isinstance(tick_s, (int, float)) or not 0 < tick_s <= 1.0:
+            raise ValueError(f"tick_s must be a number in (0, 1] seconds, got {tick_s!r}")
+        if not isinstance(vision_hz, (int, float)) or not 0 < vision_hz <= 100:
+            raise ValueError(f"vision_hz must be a number in (0, 100], got {vision_hz!r}")
+        self.tick_s = float(tick_s)
+        self.vision_hz = float(vision_hz)
+        self.vision = StereoVision() if vision is None else vision
+        self.servo_noise = servo_noise
+        self.lesions = lesions
+        self.ball_height_m = ball_height_m
+        self.seed = seed
+        self.client_id: int | None = p.connect(p.DIRECT)
+        self.reset()
+
+    @property
+    def features(self) -> tuple[Feature, ...]:
+        """The vision features (see :mod:`humanoid.vision`)."""
+        return self.vision.features
+
+    @property
+    def time_s(self) -> float:
+        """Simulated time since the last reset."""
+        return self._n_steps * self.robot.physics_dt
+
+    def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None) -> None:
+        """Rebuild the simulation with the robot at ``options["start"]`` (1, 2, 3 or ``(x, y, yaw)``; default 1).
+
+        The physics is rebuilt from scratch, so the same seed and start give the same run.
+        """
+        client = self._client()
+        options = dict(options or {})
+        unknown = set(options) - {"start"}
+        if unknown:
+            raise ValueError(f"reset options: unknown keys {sorted(unknown)}; known: ['start']")
+        x, y, yaw = start_pose(options.get("start", 1))
+        robot_seed, vision_seed = np.random.SeedSequence(self.seed if seed is None else seed).generate_state(2)
+        p.resetSimulation(physicsClientId=client)
+        self.robot = Robot(client, seed=int(robot_seed), servo_noise=self.servo_noise, lesions=self.lesions)
+        self.robot.reset_pose(x, y, yaw)
+        height = self.robot.camera_poses()["left"][0][2] if self.ball_height_m is None else self.ball_height_m
+        self.field: Field = build_field(client, ball_height_m=height)
+        self.body = self.robot
+        self._steps_per_tick = max(1, round(self.tick_s / self.robot.physics_dt))
+        self._steps_per_frame = max(1, round(1.0 / (self.vision_hz * self.robot.physics_dt)))
+        self._n_steps = 0
+        self.vision.reset(seed=int(vision_seed))
+        self._look()
+
+    def observe(self) -> dict[str, Any]:
+        """The vision features of the latest frame."""
+        return self.sighting.features(stereo=self.vision.stereo)
+
+    def tick(self) -> None:
+        """Advance one tick: physics steps with the robot's control, and vision at its rate."""
+        client = self._client()
+        for _ in range(self._steps_per_tick):
+            self.robot.step()
+            p.stepSimulation(physicsClientId=client)
+            self._n_steps += 1
+            if self._n_steps % self._steps_per_frame == 0:
+                self._look()
+
+    def _look(self) -> None:
+        self.sighting: Sighting = self.vision.sense(self.client_id, self.robot.camera_poses())
+
+    def ball_distance_m(self) -> float:
+        """Ground truth: horizontal distance from the robot's torso to the ball (evaluation only)."""
+        x, y, _ = self.robot.base_pose()
+        return self.field.ball_distance_m(x, y)
+
+    def reached(self) -> bool:
+        """Ground truth: the success test, within 15 cm of the ball (evaluation only)."""
+        x, y, _ = self.robot.base_pose()
+        return self.field.reached(x, y)
+
+    def fallen(self) -> bool:
+        """True iff the robot has fallen over."""
+        return self.robot.fallen()
+
+    def close(self) -> None:
+        """Disconnect the physics client; safe to call twice."""
+        if self.client_id is not None:
+            p.disconnect(physicsClientId=self.client_id)
+            self.client_id = None
+
+    def _client(self) -> int:
+        if self.client_id is None:
+            raise RuntimeError("HumanoidWorld is closed")
+        return self.client_id
