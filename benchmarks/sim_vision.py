@@ -36,7 +36,8 @@ def _servo(features) -> Motion:
 
 
 def _episode_rtf(vision_hz: float, seed: int) -> tuple[float, float]:
-    """Real-time factor of one servo episode, and the closest distance to the ball it reached."""
+    """Real-time factor of one servo episode of :data:`EPISODE_S` (whatever happens in it), and the
+    closest distance to the ball it reached."""
     from humanoid.world import HumanoidWorld
 
     world = HumanoidWorld(vision_hz=vision_hz, seed=seed)
@@ -44,8 +45,8 @@ def _episode_rtf(vision_hz: float, seed: int) -> tuple[float, float]:
         world.reset(seed=seed, options={"start": 2})
         closest_m = world.ball_distance_m()
         t0 = time.perf_counter()
-        while world.time_s < EPISODE_S - 1e-9 and not world.reached() and not world.fallen():
-            world.body.locomote(_servo(world.observe()))
+        while world.time_s < EPISODE_S - 1e-9:
+            world.body.locomote(Motion.STOP if world.reached() else _servo(world.observe()))
             world.tick()
             closest_m = min(closest_m, world.ball_distance_m())
         return world.time_s / (time.perf_counter() - t0), closest_m
@@ -98,6 +99,7 @@ def run(*, repeats: int, progress: bool) -> dict:
         pose = stereo_head_poses(-1.4, 0.0, 0.0, height_m=EYE_M)["left"]
         out = {}
         default = StereoVision()
+        render(client, pose, Window.full(640))  # the first frame sets the renderer up
         for width in tqdm((default.render_width_px, 160, 320, 640), desc="resolutions", disable=not progress):
             n = max(3, 2000 // width)
             out[f"ms_per_frame_{width}"] = round(statistics.median(_ms_per_frame(client, pose, Window.full(width), n) for _ in range(repeats)), 3)
