@@ -183,8 +183,13 @@ class Automaton(Behavior):
         return vector
 
     def on_start(self, world) -> None:
-        for state_name, state in self.states.items():
-            _resolve(state.bindings, self.bindings, f"automaton {self.name!r}, state {state_name!r}")
+        uses = [(f"state {n!r}", s.behavior.parameters, s.bindings) for n, s in self.states.items()]
+        uses += [(f"feature {u.key!r}", u.feature.parameters, u.bindings) for u in self.feature_uses]
+        for where, params, bindings in uses:
+            unbound = [p for p in params if p not in bindings]
+            if unbound:
+                raise UnboundParameter(f"automaton {self.name!r}, {where}: parameters {unbound} are not bound")
+            _resolve(bindings, self.bindings, f"automaton {self.name!r}, {where}")
         self.current = START
         self._start_state(world, START)
 
@@ -240,8 +245,13 @@ def find_cycle(behavior: Behavior, root: Behavior) -> list[str] | None:
 def trivial(behavior: Behavior, name: str) -> Automaton:
     """The one-state automaton that only runs ``behavior`` (for two states with one behaviour).
 
-    It leaves ``start`` for the behaviour on its first pulse and stays there.
+    It leaves ``start`` for the behaviour on its first pulse and stays there, takes the behaviour's
+    parameters as its own and raises the flags the behaviour raises, so it can stand in for it.
     """
-    auto = Automaton(name, {behavior.name or "run": behavior})
-    auto.examples.record(START, behavior.name or "run", {"done": False, "failed": False}, time_s=0.0)
+    run = behavior.name or "run"
+    auto = Automaton(name, {run: State(behavior, {p: f"${p}" for p in behavior.parameters})}, parameters=behavior.parameters)
+    idle = {"done": False, "failed": False}
+    auto.examples.record(START, run, idle, time_s=0.0)
+    for flag in FLAGS:
+        auto.examples.record(run, flag, {**idle, flag: True}, time_s=0.0)
     return auto.fit()

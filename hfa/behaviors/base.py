@@ -49,11 +49,12 @@ class Behavior:
         return self._running
 
     def start(self, world: "World", bindings: Mapping[str, str] | None = None) -> None:
-        """Begin running, with each parameter bound to a concrete target."""
+        """Begin running, with each parameter bound to a concrete target (a running behaviour restarts)."""
         bindings = dict(bindings or {})
         unbound = [p for p in self.parameters if p not in bindings]
         if unbound:
             raise UnboundParameter(f"behaviour {self.name!r}: parameters {unbound} are not bound to targets")
+        self.stop(world)  # starting a running behaviour restarts it: the old run ends first
         self.bindings = bindings
         self._done = self._failed = False
         self._running = True

@@ -63,6 +63,14 @@ def test_pulse_before_start_is_refused_and_stop_is_idempotent():
     assert log == [("start", "b"), ("stop", "b")]
 
 
+def test_starting_a_running_behaviour_stops_it_first():
+    log = []
+    b = ScriptedBehaviour("b", log)
+    b.start(ScriptedWorld())
+    b.start(ScriptedWorld())
+    assert log == [("start", "b"), ("stop", "b"), ("start", "b")]
+
+
 def test_unknown_flag_is_refused():
     b = ScriptedBehaviour("b", flags={1: "finished"})
     b.start(ScriptedWorld())
