@@ -1,4 +1,4 @@
-"""Speed and range of the stereo vision: ``hfa bench vision``, and ``rtf_vision`` for ``benchmarks.sim``.
+"""Speed and range of the stereo vision: ``hfa bench vision``, and :func:`rtf_vision` for ``benchmarks.sim``.
 
 ``rtf_vision`` is the real-time factor of the whole simulation (physics, gait, vision at 10 Hz)
 while a feature-driven servo finds and approaches the ball from start pose 2 (facing away), so
@@ -35,38 +35,65 @@ def _servo(features) -> Motion:
     return Motion.FORWARD
 
 
-def _episode_rtf(vision_hz: float, seed: int) -> tuple[float, float]:
-    """Real-time factor of one servo episode of :data:`EPISODE_S` (whatever happens in it), and the
-    closest distance to the ball it reached."""
+class _TimedVision(StereoVision):
+    """The default vision, adding up the wall time and frames of its looks."""
+
+    seconds = 0.0
+    n_frames = 0
+
+    def sense(self, client_id, camera_poses):
+        t0 = time.perf_counter()
+        sighting = super().sense(client_id, camera_poses)
+        self.seconds += time.perf_counter() - t0
+        self.n_frames += sighting.n_frames
+        return sighting
+
+
+def _episode(vision_hz: float, seed: int) -> dict:
+    """One servo episode of :data:`EPISODE_S` (whatever happens in it): its real-time factor, the
+    closest it came to the ball, and the vision's share."""
     from humanoid.world import HumanoidWorld
 
-    world = HumanoidWorld(vision_hz=vision_hz, seed=seed)
+    vision = _TimedVision()
+    world = HumanoidWorld(vision_hz=vision_hz, vision=vision, seed=seed)
     try:
         world.reset(seed=seed, options={"start": 2})
         closest_m = world.ball_distance_m()
+        vision.seconds, vision.n_frames = 0.0, 0
         t0 = time.perf_counter()
         while world.time_s < EPISODE_S - 1e-9:
             world.body.locomote(Motion.STOP if world.reached() else _servo(world.observe()))
             world.tick()
             closest_m = min(closest_m, world.ball_distance_m())
-        return world.time_s / (time.perf_counter() - t0), closest_m
+        wall_s = time.perf_counter() - t0
+        return {
+            "rtf": world.time_s / wall_s,
+            "closest_m": closest_m,
+            "vision_ms_per_sim_s": vision.seconds * 1000 / world.time_s,
+            "frames_per_sim_s": vision.n_frames / world.time_s,
+        }
     finally:
         world.close()
 
 
 def rtf_vision(*, repeats: int, progress: bool) -> dict:
-    """Real-time factor with vision at 10 Hz and without (baseline), medians of ``repeats`` episodes."""
-    with_vision, without, closest = [], [], []
+    """Real-time factor with vision at 10 Hz and without (baseline: a frame per 10 s), medians of
+    ``repeats`` episodes, with the vision's own cost per simulated second."""
+    runs, baseline = [], []
     for k in tqdm(range(repeats), desc="rtf_vision", disable=not progress):
-        rtf, closest_m = _episode_rtf(10.0, seed=k)
-        with_vision.append(rtf)
-        closest.append(closest_m)
-        without.append(_episode_rtf(0.1, seed=k)[0])
+        runs.append(_episode(10.0, seed=k))
+        baseline.append(_episode(0.1, seed=k)["rtf"])
+
+    def median(key):
+        return statistics.median(r[key] for r in runs)
+
     return {
-        "rtf_vision": round(statistics.median(with_vision), 1),
-        "rtf_vision_baseline_no_vision": round(statistics.median(without), 1),
-        "rtf_vision_ratio": round(statistics.median(with_vision) / statistics.median(without), 3),
-        "rtf_vision_closest_m": round(statistics.median(closest), 3),
+        "rtf_vision": round(median("rtf"), 1),
+        "rtf_vision_baseline_no_vision": round(statistics.median(baseline), 1),
+        "rtf_vision_ratio": round(median("rtf") / statistics.median(baseline), 3),
+        "rtf_vision_vision_ms_per_sim_s": round(median("vision_ms_per_sim_s"), 2),
+        "rtf_vision_frames_per_sim_s": round(median("frames_per_sim_s"), 1),
+        "rtf_vision_closest_m": round(median("closest_m"), 3),
     }
 
 
@@ -92,7 +119,8 @@ def _detection_range_m(client_id: int, vision: StereoVision) -> float:
 
 
 def run(*, repeats: int, progress: bool) -> dict:
-    """Figures for docs/humanoid-vision.md: ms per frame by resolution, windowed frames, range."""
+    """Figures for docs/humanoid-vision.md: ms per frame by resolution, windowed frames, range, and
+    :func:`rtf_vision`."""
     client = p.connect(p.DIRECT)
     try:
         build_field(client, ball_height_m=EYE_M)
@@ -112,4 +140,5 @@ def run(*, repeats: int, progress: bool) -> dict:
             out[f"detection_range_m_noise_{noise_sd:g}"] = _detection_range_m(client, vision)
     finally:
         p.disconnect(client)
+    out.update(rtf_vision(repeats=repeats, progress=progress))
     return out
