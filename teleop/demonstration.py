@@ -1,0 +1,169 @@
+"""Demonstration files: the directives of one or more sessions, enough to replay them exactly.
+
+A demonstration is the world (kind and parameters; every phase runs in the same world) and a list
+of phases, one per session, in order: each phase has the session's ``begin`` fields (automaton
+name, states, features, learner, seed, start, starting examples, the digests of the library
+automata it uses) and its directives stamped with the session's tick. Replaying a phase rebuilds
+the session, advances the simulated clock to each directive's tick and performs it, so a
+deterministic world gives the same examples and the same automaton; each phase records the digest
+of its final examples to check that. A later phase may use an automaton an earlier phase saved
+(the paper's hierarchy). Files are JSON, validated on load (errors name the file, the field and
+the value), never executed; format in ``docs/teleop.md``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence
+
+from hfa.library import write_atomic
+from hfa.world import World
+from teleop import worlds
+from teleop.errors import DemoError, Error
+from teleop.events import BEGIN_FIELDS, check_begin, check_event, examples_digest, state_names
+from teleop.session import Session
+
+FORMAT = "hfa-demo"
+FORMAT_VERSION = 1
+PHASE_FIELDS = (*[f for f in BEGIN_FIELDS if f != "world"], "events", "end_tick", "n_examples", "examples_sha256")
+
+
+def build(world_spec: Mapping[str, Any], sessions: Sequence[Session], *, note: str = "") -> dict[str, Any]:
+    """The demonstration of ``sessions`` (in the order they ran) in the world ``world_spec``."""
+    phases = []
+    for s in sessions:
+        phase = s.demonstration()
+        if phase.pop("world") != dict(world_spec):
+            raise DemoError(f"session {s.name!r} ran in another world than {world_spec!r}")
+        phases.append(phase)
+    doc = {"format": FORMAT, "format_version": FORMAT_VERSION, "world": dict(world_spec), "note": note, "phases": phases}
+    return check(doc, "<demonstration>")
+
+
+def write(path: str | os.PathLike, demo: Mapping[str, Any]) -> None:
+    """Write a demonstration atomically (it is checked first)."""
+    check(demo, str(path))
+    write_atomic(Path(path), json.dumps(demo, indent=1, allow_nan=False) + "\n")
+
+
+def _refuse_constant(name: str):
+    raise ValueError(f"{name} is not a number JSON allows")
+
+
+def _no_duplicates(pairs):
+    out = {}
+    for key, value in pairs:
+        if key in out:
+            raise ValueError(f"duplicate key {key!r}")
+        out[key] = value
+    return out
+
+
+def load(path: str | os.PathLike) -> dict[str, Any]:
+    """Read and validate a demonstration file; :class:`DemoError` names the file, field and value."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DemoError(f"{path}: cannot be read: {exc}") from None
+    try:
+        doc = json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_refuse_constant)
+    except (ValueError, RecursionError) as exc:
+        raise DemoError(f"{path}: not a valid JSON document: {exc}") from None
+    return check(doc, str(path))
+
+
+def check(doc: Any, source: str) -> dict[str, Any]:
+    """Validate a demonstration document; returns it."""
+    try:
+        return _check(doc)
+    except ValueError as exc:
+        raise DemoError(f"{source}: {exc}") from None
+
+
+def _check(doc: Any) -> dict[str, Any]:
+    if not isinstance(doc, dict):
+        raise ValueError("the top level must be an object")
+    if doc.get("format") != FORMAT or doc.get("format_version") != FORMAT_VERSION:
+        raise ValueError(f"format/format_version: this toolkit reads {FORMAT!r} version {FORMAT_VERSION}, "
+                         f"the file says {doc.get('format')!r} version {doc.get('format_version')!r}")
+    unknown = set(doc) - {"format", "format_version", "world", "note", "phases"}
+    if unknown:
+        raise ValueError(f"unknown top-level fields {sorted(unknown)}")
+    if not isinstance(doc.get("note", ""), str):
+        raise ValueError(f"note: must be a string, got {doc['note']!r}")
+    world = worlds.check_spec(doc.get("world"), "world")
+    phases = doc.get("phases")
+    if not isinstance(phases, list) or not phases:
+        raise ValueError("phases: must be a non-empty list")
+    for i, phase in enumerate(phases):
+        where = f"phases[{i}]"
+        if not isinstance(phase, dict):
+            raise ValueError(f"{where}: must be an object")
+        missing = [k for k in PHASE_FIELDS if k not in phase]
+        unknown = set(phase) - set(PHASE_FIELDS)
+        if missing or unknown:
+            raise ValueError(f"{where}: missing fields {missing}, unknown fields {sorted(unknown)}")
+        check_begin({**{k: phase[k] for k in BEGIN_FIELDS if k != "world"}, "world": world}, where)
+        events = phase["events"]
+        if not isinstance(events, list) or len(events) > 1_000_000:
+            raise ValueError(f"{where}.events: must be a list")
+        states, tick = state_names(phase), 0
+        for j, event in enumerate(events):
+            tick = check_event(event, f"{where}.events[{j}]", states, tick)["tick"]
+        for key in ("end_tick", "n_examples"):
+            value = phase[key]
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                raise ValueError(f"{where}.{key}: {value!r} is not a whole number >= 0")
+        if phase["end_tick"] < tick:
+            raise ValueError(f"{where}.end_tick: {phase['end_tick']} is before the last event's tick {tick}")
+        digest = phase["examples_sha256"]
+        if not isinstance(digest, str) or len(digest) != 64 or set(digest) - set("0123456789abcdef"):
+            raise ValueError(f"{where}.examples_sha256: {digest!r} is not a SHA-256 hex digest")
+    return doc
+
+
+def duration_s(demo: Mapping[str, Any], tick_s: float) -> float:
+    """Simulated time the demonstration takes, all phases together."""
+    return sum(phase["end_tick"] for phase in demo["phases"]) * tick_s
+
+
+def replay(demo: Mapping[str, Any], *, library: str | os.PathLike, save_name: str | None = None, world: World | None = None,
+           on_phase: Callable[[int, Session], None] | None = None) -> list[dict[str, Any]]:
+    """Replay every phase in the simulator, saving to ``library`` where the demonstrator saved.
+
+    Args:
+        save_name: Name to give the last phase's automaton (default: the recorded name).
+        world: The world to replay in (default: built from the demonstration's spec).
+        on_phase: Called with each phase's index and session before its events are replayed.
+
+    Returns one summary per phase: name, number of examples, whether they equal the recorded ones.
+    """
+    demo = check(demo, "<demonstration>")
+    own = world is None
+    world = worlds.make_world(demo["world"]) if own else world
+    out = []
+    try:
+        for i, phase in enumerate(demo["phases"]):
+            begin = {k: phase[k] for k in BEGIN_FIELDS if k != "world"} | {"world": demo["world"]}
+            if save_name is not None and i == len(demo["phases"]) - 1:
+                begin["name"] = save_name
+            try:
+                session = Session.from_begin(begin, world=world, library=library)
+                if on_phase is not None:
+                    on_phase(i, session)
+                for event in phase["events"]:
+                    session.apply(event)
+                session.step(phase["end_tick"] - session.tick)
+            except Error as exc:
+                raise DemoError(f"phases[{i}] ({phase['name']!r}): {exc}") from None
+            examples = session.automaton.examples.to_list()
+            out.append({"name": session.name, "n_examples": len(examples), "end_tick": session.tick,
+                        "examples_match": examples_digest(examples) == phase["examples_sha256"],
+                        "saved": any(e["op"] == "save" for e in phase["events"])})
+            session.close()
+    finally:
+        if own:
+            worlds.close(world)
+    return out

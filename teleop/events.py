@@ -1,0 +1,162 @@
+"""The records a session emits: one ``begin`` that says how to rebuild it, then timed directives.
+
+The journal writes them one per line and a demonstration file keeps them in a list, so both are
+validated here, by one piece of code, with errors that name the place (``phases[0].events[3].state``).
+Every directive carries ``tick``: the session's tick count (ticks since the session began, across
+episodes) when it was given. The formats are documented in ``docs/teleop.md``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from typing import Any, Mapping
+
+from hfa.automaton import FLAGS, START
+from hfa.errors import Error
+from hfa.features import Feature
+from hfa.learners.examples import Example
+from hfa.learners.transition import TransitionLearner
+from teleop.worlds import check_spec, check_start
+
+OPS = ("reset", "direct", "test", "train", "undo", "forget", "save")
+"""The directives, in the order the session's methods are documented."""
+
+_FIELDS = {
+    "reset": {"seed", "start"},
+    "direct": {"state", "examples"},
+    "test": set(),
+    "train": set(),
+    "undo": {"k", "removed"},
+    "forget": {"examples"},
+    "save": {"name"},
+}
+_OPTIONAL = {"direct": {"examples"}, "undo": {"removed"}}
+BEGIN_FIELDS = ("name", "states", "features", "learner", "examples", "uses", "seed", "start", "world")
+MAX_EVENTS = 1_000_000
+
+
+def jsonable(value: Any) -> Any:
+    """``value`` with numpy scalars turned into Python ones (worlds may report numpy numbers)."""
+    if isinstance(value, Mapping):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [jsonable(v) for v in value]
+    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
+        return value.item()
+    return value
+
+
+def examples_digest(examples: list[Mapping[str, Any]]) -> str:
+    """SHA-256 of a list of examples in canonical JSON: what replays are compared by."""
+    text = json.dumps(jsonable(examples), sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def entry_digest(entry: Mapping[str, Any]) -> str:
+    """SHA-256 of a library entry in canonical JSON: which version of a sub-automaton was used."""
+    return hashlib.sha256(json.dumps(entry, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+
+
+def _int(value: Any, where: str, low: int = 0) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value < 2**53:
+        raise ValueError(f"{where}: {value!r} is not a whole number >= {low}")
+    return value
+
+
+def _examples(value: Any, where: str, states: tuple[str, ...]) -> list[dict[str, Any]]:
+    if not isinstance(value, list):
+        raise ValueError(f"{where}: must be a list of examples, got {type(value).__name__}")
+    out = []
+    for i, raw in enumerate(value):
+        try:
+            e = Example.from_dict(raw)
+        except ValueError as exc:
+            raise ValueError(f"{where}[{i}]: {exc}") from None
+        for s in (e.state, e.next_state):
+            if s not in states:
+                raise ValueError(f"{where}[{i}]: names unknown state {s!r}; states: {list(states)}")
+        out.append(e.to_dict())
+    return out
+
+
+def state_names(begin: Mapping[str, Any]) -> tuple[str, ...]:
+    """Every state a directive of this session may name."""
+    return (START, *begin["states"], *FLAGS)
+
+
+def check_begin(begin: Any, where: str) -> dict[str, Any]:
+    """Validate a ``begin`` record (how to rebuild a session); ValueError names the field and value."""
+    if not isinstance(begin, Mapping):
+        raise ValueError(f"{where}: must be an object")
+    missing = [k for k in BEGIN_FIELDS if k not in begin]
+    unknown = set(begin) - set(BEGIN_FIELDS) - {"op", "seq", "library", "format", "format_version"}
+    if missing or unknown:
+        raise ValueError(f"{where}: missing fields {missing}, unknown fields {sorted(unknown)}")
+    name = begin["name"]
+    if not isinstance(name, str) or not name or name in (START, *FLAGS):
+        raise ValueError(f"{where}.name: {name!r} is not a valid automaton name")
+    states = begin["states"]
+    if not isinstance(states, Mapping) or not states:
+        raise ValueError(f"{where}.states: must be a non-empty object of state name -> behaviour")
+    for s, ref in states.items():
+        if s in (START, *FLAGS):
+            raise ValueError(f"{where}.states.{s}: the name is reserved")
+        if not isinstance(ref, Mapping) or len(ref) != 1 or next(iter(ref)) not in ("atomic", "automaton") or not isinstance(next(iter(ref.values())), str):
+            raise ValueError(f'{where}.states.{s}: must be {{"atomic": NAME}} or {{"automaton": NAME}}, got {ref!r}')
+    if not isinstance(begin["features"], list):
+        raise ValueError(f"{where}.features: must be a list of feature declarations")
+    for i, raw in enumerate(begin["features"]):
+        try:
+            Feature.from_dict(raw)
+        except Error as exc:
+            raise ValueError(f"{where}.features[{i}]: {exc}") from None
+    learner = begin["learner"]
+    if not isinstance(learner, Mapping) or set(learner) - set(TransitionLearner().get_params()):
+        raise ValueError(f"{where}.learner: must be an object with keys among {sorted(TransitionLearner().get_params())}, got {learner!r}")
+    try:
+        TransitionLearner(**learner).validate()
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{where}.learner: {exc}") from None
+    _examples(begin["examples"], f"{where}.examples", state_names(begin))
+    uses = begin["uses"]
+    if not isinstance(uses, Mapping) or not all(isinstance(v, str) and len(v) == 64 for v in uses.values()):
+        raise ValueError(f"{where}.uses: must map automaton names to SHA-256 digests, got {uses!r}")
+    _int(begin["seed"], f"{where}.seed")
+    check_start(begin["start"], f"{where}.start")
+    if begin["world"] is not None:
+        check_spec(begin["world"], f"{where}.world")
+    return dict(begin)
+
+
+def check_event(event: Any, where: str, states: tuple[str, ...], after_tick: int = 0) -> dict[str, Any]:
+    """Validate one directive record; ticks must not go backwards. ValueError names the field and value."""
+    if not isinstance(event, Mapping):
+        raise ValueError(f"{where}: must be an object")
+    op = event.get("op")
+    if op not in OPS:
+        raise ValueError(f"{where}.op: must be one of {list(OPS)}, got {op!r}")
+    fields = _FIELDS[op]
+    missing = fields - _OPTIONAL.get(op, set()) - set(event)
+    unknown = set(event) - fields - {"op", "tick", "seq", "library"}
+    if missing or unknown:
+        raise ValueError(f"{where}: a {op!r} record needs {sorted(fields)}; missing {sorted(missing)}, unknown {sorted(unknown)}")
+    tick = _int(event.get("tick"), f"{where}.tick")
+    if tick < after_tick:
+        raise ValueError(f"{where}.tick: {tick} is before the previous record's tick {after_tick}")
+    if op == "reset":
+        _int(event["seed"], f"{where}.seed")
+        check_start(event["start"], f"{where}.start")
+    elif op == "direct":
+        if event["state"] not in states:
+            raise ValueError(f"{where}.state: {event['state']!r} is not a state; states: {list(states)}")
+        if "examples" in event:
+            _examples(event["examples"], f"{where}.examples", states)
+    elif op == "undo":
+        _int(event["k"], f"{where}.k")
+    elif op == "forget":
+        _examples(event["examples"], f"{where}.examples", states)
+    elif op == "save":
+        if not isinstance(event["name"], str) or not event["name"]:
+            raise ValueError(f"{where}.name: {event['name']!r} is not an automaton name")
+    return dict(event)

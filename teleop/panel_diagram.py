@@ -1,0 +1,74 @@
+"""The automaton being trained as an SVG state diagram, rendered on the server.
+
+States sit on a circle (``start`` on top); an arrow is drawn for every transition the examples
+teach, labelled with how many examples teach it; each state shows its example count (the
+training set of its classifier); the active state is filled. Below, the leaf probabilities behind
+the current decision as bars. Plain SVG in an HTML element: nothing to load in the browser.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from html import escape
+from typing import Iterable, Mapping
+
+WIDTH, HEIGHT, RADIUS_PX = 300, 230, 26
+ACTIVE, IDLE, EDGE = "#f59f00", "#e7f5ff", "#495057"
+
+
+def _layout(states: tuple[str, ...]) -> dict[str, tuple[float, float]]:
+    cx, cy, r = WIDTH / 2, 112, 80
+    n = len(states)
+    return {s: (cx + r * math.sin(2 * math.pi * i / n), cy - r * math.cos(2 * math.pi * i / n)) for i, s in enumerate(states)}
+
+
+def _arrow(a, b, label: str, bend: float) -> str:
+    (x1, y1), (x2, y2) = a, b
+    dx, dy = x2 - x1, y2 - y1
+    d = math.hypot(dx, dy) or 1.0
+    ux, uy = dx / d, dy / d
+    sx, sy, ex, ey = x1 + ux * RADIUS_PX, y1 + uy * RADIUS_PX, x2 - ux * RADIUS_PX, y2 - uy * RADIUS_PX
+    mx, my = (sx + ex) / 2 - uy * bend, (sy + ey) / 2 + ux * bend  # bent, so a->b and b->a do not overlap
+    return (f'<path d="M{sx:.0f},{sy:.0f} Q{mx:.0f},{my:.0f} {ex:.0f},{ey:.0f}" fill="none" stroke="{EDGE}" '
+            f'stroke-width="1.2" marker-end="url(#hfa-arrow)"/>'
+            f'<text x="{mx:.0f}" y="{my:.0f}" font-size="10" fill="{EDGE}" text-anchor="middle">{escape(label)}</text>')
+
+
+def diagram_svg(states: tuple[str, ...], current: str, examples: Iterable, distribution: Mapping[str, float], mode: str) -> str:
+    """The SVG of an automaton's states, taught transitions, active state and current decision.
+
+    Args:
+        states: Every state name (start first).
+        current: The active state.
+        examples: The automaton's examples (``state``, ``next_state`` attributes).
+        distribution: Leaf probabilities of the next state, for the decision in ``current``.
+        mode: ``"training"`` or ``"testing"``, shown in the title.
+    """
+    examples = list(examples)
+    per_state = Counter(e.state for e in examples)
+    taught = Counter((e.state, e.next_state) for e in examples if e.state != e.next_state)
+    at = _layout(states)
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT + 16 * len(distribution) + 8}" '
+             f'font-family="sans-serif" data-active="{escape(current)}" data-mode="{escape(mode)}">',
+             f'<defs><marker id="hfa-arrow" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="6" markerHeight="6" '
+             f'orient="auto-start-reverse"><path d="M0,0 L10,5 L0,10 z" fill="{EDGE}"/></marker></defs>',
+             f'<text x="4" y="12" font-size="11" fill="{EDGE}">{escape(mode)} · {len(examples)} examples</text>']
+    for (a, b), n in sorted(taught.items()):
+        parts.append(_arrow(at[a], at[b], str(n), 14))
+    for s in states:
+        x, y = at[s]
+        fill = ACTIVE if s == current else IDLE
+        parts.append(f'<g class="hfa-state" data-state="{escape(s)}"><circle cx="{x:.0f}" cy="{y:.0f}" r="{RADIUS_PX}" '
+                     f'fill="{fill}" stroke="{EDGE}" stroke-width="{2.5 if s == current else 1}"/>'
+                     f'<text x="{x:.0f}" y="{y - 2:.0f}" font-size="10" text-anchor="middle">{escape(s)}</text>'
+                     f'<text x="{x:.0f}" y="{y + 10:.0f}" font-size="9" text-anchor="middle" fill="{EDGE}">{per_state[s]} ex</text></g>')
+    y = HEIGHT
+    parts.append(f'<text x="4" y="{y - 4}" font-size="10" fill="{EDGE}">P(next | {escape(current)}, features):</text>')
+    for s, prob in sorted(distribution.items(), key=lambda kv: -kv[1]):
+        parts.append(f'<text x="4" y="{y + 11}" font-size="10">{escape(s)}</text>'
+                     f'<rect x="70" y="{y + 2}" width="{200 * prob:.0f}" height="11" fill="{ACTIVE}"/>'
+                     f'<text x="{74 + 200 * prob:.0f}" y="{y + 11}" font-size="10">{prob:.2f}</text>')
+        y += 16
+    parts.append("</svg>")
+    return "".join(parts)

@@ -1,0 +1,105 @@
+"""The panel's controls: folders of viser GUI elements whose callbacks only enqueue commands.
+
+viser runs callbacks on worker threads, so none of them touches the session or the world: each
+puts ``(op, arguments)`` on a queue that the control loop (:mod:`teleop.panel`) drains between
+ticks. The loop calls :meth:`Controls.show` with what to display. Every element is created on
+the server's GUI, so every browser tab shows the same session.
+
+Keyboard: viser 1.1 has no per-button key bindings, but its command palette (Ctrl/Cmd+K) takes
+commands with a hotkey, which fire when no text field has the focus. State ``i`` of the
+automaton is key ``i`` (1..9), ``start`` is 0, ``done`` D and ``failed`` F; T switches
+train/test, U undoes, W is "that was wrong", P pauses or resumes, R resets.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+DEFAULT_STATES = "left=turn_left, right=turn_right, forwardL=walk_forward, forwardR=walk_forward"
+"""The paper's ball-servo automaton, offered as the first automaton to train."""
+FLAG_KEYS = {"start": "0", "done": "D", "failed": "F"}
+
+
+class Controls:
+    """Every control of the panel; ``enqueue(op, **arguments)`` is all a callback does."""
+
+    def __init__(self, server, enqueue: Callable[..., None], *, behaviours: list[str], features: list[str]) -> None:
+        self.server, self.gui, self.enqueue = server, server.gui, enqueue
+        gui = self.gui
+        self.status = gui.add_markdown("Starting…")
+        with gui.add_folder("Drive (the WiiMote)"):
+            self.drive = gui.add_folder("States", expand_by_default=True)
+            self.mode = gui.add_button_group("Mode (T)", ["train", "test"])
+            self.mode.on_click(lambda e: enqueue(e.target.value))
+            self._button("Undo last directive (U)", "undo", "U")
+            self._button("That was wrong (W)", "wrong", "W", color="red")
+            self.blame_md = gui.add_markdown("", visible=False)
+            self.accept_blame = gui.add_button("Drop the suggested examples", visible=False, color="orange")
+            self.accept_blame.on_click(lambda _: enqueue("forget"))
+        with gui.add_folder("New automaton"):
+            self.name = gui.add_text("Name", "ball_servo")
+            self.states = gui.add_text("States (name=behaviour)", DEFAULT_STATES)
+            self.behaviour = gui.add_dropdown("Behaviour", behaviours, initial_value=behaviours[0])
+            self.state_name = gui.add_text("State name", "")
+            gui.add_button("Add this state").on_click(lambda _: self._add_state())
+            self.features = {f: gui.add_checkbox(f, f in ("ball_x", "ball_visible")) for f in features}
+            gui.add_button("Create", color="green").on_click(lambda _: enqueue(
+                "create", name=self.name.value, states=self.states.value,
+                features=[f for f, box in self.features.items() if box.value]))
+        with gui.add_folder("Simulation"):
+            self.start = gui.add_dropdown("Start pose", ["1", "2", "3"], initial_value="1")
+            self._button("Reset to start pose (R)", "reset", "R", start=lambda: int(self.start.value))
+            self.pause = self._button("Pause / resume (P)", "pause", "P")
+            self.speed = gui.add_slider("Speed (× real time)", 0.25, 4.0, 0.25, 1.0)
+            self.speed.on_update(lambda _: enqueue("speed", factor=self.speed.value))
+            self.follow = gui.add_checkbox("Camera follows the robot", True)
+        with gui.add_folder("Library"):
+            self.save_name = gui.add_text("Save as", "ball_servo")
+            self._button("Save to library", "save", None, name=lambda: self.save_name.value)
+            self.entries = gui.add_dropdown("Automata", ["(empty)"])
+            self._button("Load to test", "load", None, name=lambda: self.entries.value, purpose="test")
+            self._button("Load to train further", "load", None, name=lambda: self.entries.value, purpose="train")
+            self._button("Delete", "delete", None, name=lambda: self.entries.value)
+            self._button("Download library file", "download", None, client=True)
+            upload = gui.add_upload_button("Upload library file", mime_type="application/json")
+            upload.on_upload(lambda _: enqueue("upload", filename=upload.value.name, content=upload.value.content))
+            self.library_md = gui.add_markdown("")
+        self._state_buttons: list[Any] = []
+
+    def _button(self, label: str, op: str, hotkey: str | None, *, color: str | None = None, client: bool = False, **args):
+        """A button (and a hotkey command) that enqueues ``op``; callable ``args`` are read on click."""
+
+        def fire(event) -> None:
+            values = {k: v() if callable(v) else v for k, v in args.items()}
+            if client:
+                values["client"] = event.client
+            self.enqueue(op, **values)
+
+        button = self.gui.add_button(label, color=color)
+        button.on_click(fire)
+        if hotkey is not None:
+            self.gui.add_command(label, hotkey=hotkey).on_trigger(fire)
+        return button
+
+    def _add_state(self) -> None:
+        name = self.state_name.value.strip() or self.behaviour.value
+        text = self.states.value.strip()
+        self.states.value = f"{text}, {name}={self.behaviour.value}" if text else f"{name}={self.behaviour.value}"
+
+    def set_states(self, states: tuple[str, ...]) -> None:
+        """One button per state, with its hotkey (rebuilt when the automaton changes)."""
+        for handle in self._state_buttons:
+            handle.remove()
+        self._state_buttons = []
+        user = [s for s in states if s not in FLAG_KEYS]
+        keys = {s: str(i + 1) for i, s in enumerate(user[:9])} | FLAG_KEYS
+        with self.drive:
+            for s in [*user, *FLAG_KEYS]:
+                key = keys.get(s)
+                button = self.gui.add_button(f"{s} ({key})" if key else s, color="blue" if s in user else None)
+                button.on_click(lambda _, s=s: self.enqueue("direct", state=s))
+                self._state_buttons.append(button)
+                if key:
+                    command = self.gui.add_command(f"Go to {s}", hotkey=key)
+                    command.on_trigger(lambda _, s=s: self.enqueue("direct", state=s))
+                    self._state_buttons.append(command)

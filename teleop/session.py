@@ -1,0 +1,414 @@
+"""The teleop session: one demonstrator teaching one new automaton in one world.
+
+A session picks the behaviours that become the states of a new automaton (atomic ones by name,
+or automata from a library) and the world features it may use. In **training** mode a directive
+makes the robot perform that behaviour and stores examples by the paper's rule (through
+:class:`hfa.training.Trainer`); :meth:`Session.test` fits the classifiers and lets the automaton
+drive; a directive given while testing is a correction and goes back to training. :meth:`undo`
+drops the examples of the last directives, :meth:`blame` names the examples behind the last
+transition the automaton chose and :meth:`forget` drops them; :meth:`save` puts the automaton in
+the library (unused states discarded by :meth:`hfa.library.Library.save`) and :meth:`reopen`
+brings one back for more training.
+
+The clock only moves through :meth:`step`: a script calls it as fast as it likes, and
+:class:`teleop.clock.RealtimeClock` calls it from a thread at the world's tick rate for a person.
+Every public method takes the session's lock, so a GUI thread may call any of them at any time;
+observers run under that lock, after the change and before the call returns.
+
+Observers (:meth:`subscribe`) get every record the session emits, as a JSON-ready dict: first a
+``begin`` record that says how to rebuild the session, then one record per directive, stamped with
+the session's tick count. :class:`teleop.journal.Journal` is such an observer; the records are
+the journal's lines and a demonstration's events (see ``docs/teleop.md``). :meth:`apply` replays
+one record, which is how journals are resumed and demonstrations replayed.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections import deque
+from pathlib import Path
+from typing import Any, Callable, Iterable, Mapping, Sequence
+
+from hfa.automaton import START, Automaton
+from hfa.behaviors.atomic import ATOMIC, make_atomic
+from hfa.features import Feature
+from hfa.learners.blame import blame as blame_examples
+from hfa.learners.examples import Example, ExampleSet
+from hfa.learners.transition import TransitionLearner
+from hfa.library import Library
+from hfa.training import Trainer
+from hfa.world import World
+from teleop import worlds
+from teleop.errors import ReplayDiverged, SessionError
+from teleop.events import check_begin, entry_digest, examples_digest, jsonable
+
+Observer = Callable[[dict], None]
+HISTORY_TICKS = 64
+"""How many past observations a session keeps (what a demonstrator with a reaction delay sees)."""
+
+
+def _state_ref(name: str, ref: Any) -> dict[str, str]:
+    if isinstance(ref, str):
+        ref = {"atomic": ref}
+    if not isinstance(ref, Mapping) or len(ref) != 1:
+        raise SessionError(f'state {name!r}: give an atomic behaviour name or {{"atomic": NAME}} / {{"automaton": NAME}}, got {ref!r}')
+    (kind, target), = ref.items()
+    if kind not in ("atomic", "automaton") or not isinstance(target, str):
+        raise SessionError(f'state {name!r}: give {{"atomic": NAME}} or {{"automaton": NAME}}, got {ref!r}')
+    if kind == "atomic" and target not in ATOMIC:
+        raise SessionError(f"state {name!r}: unknown atomic behaviour {target!r}; known: {sorted(ATOMIC)}")
+    return {kind: target}
+
+
+class Session:
+    """Teach one new automaton by directing a robot in a world.
+
+    Args:
+        world: The world the robot acts in (a :class:`hfa.world.World`).
+        name: Name of the automaton being taught (its name in the library).
+        states: State name -> behaviour: an atomic behaviour's name, ``{"atomic": NAME}`` or
+            ``{"automaton": NAME}`` (an automaton of ``library``).
+        features: The world features the automaton may use: names, or :class:`Feature` s.
+        library: The library file automata states come from and :meth:`save` writes to.
+        learner: :class:`hfa.learners.TransitionLearner` parameters (default: per-state trees, argmax).
+        examples: Examples to start from (JSON form), as :meth:`reopen` passes them.
+        seed, start: The first episode's world seed and start (``teleop.worlds`` starts).
+        world_spec: ``{"kind", "params"}`` if ``world`` was built by :func:`teleop.worlds.make_world`;
+            recorded so that a journal or a demonstration can rebuild the world.
+        observers: Called with every record, the ``begin`` record first.
+    """
+
+    def __init__(self, world: World, *, name: str, states: Mapping[str, Any], features: Sequence[str | Feature] = (),
+                 library: str | Path | None = None, learner: Mapping[str, Any] | None = None,
+                 examples: Iterable[Mapping[str, Any]] = (), seed: int = 0, start: Any = None,
+                 world_spec: Mapping[str, Any] | None = None, observers: Iterable[Observer] = ()) -> None:
+        if not isinstance(world, World):
+            raise TypeError(f"world must be an hfa.world.World, got {type(world).__name__}")
+        if not isinstance(states, Mapping) or not states:
+            raise SessionError("states: choose at least one behaviour")
+        self._lock = threading.RLock()
+        self.world = world
+        self.library = Path(library) if library is not None else None
+        refs = {s: _state_ref(s, ref) for s, ref in states.items()}
+        declared = {f.name: f for f in world.features}
+        chosen = []
+        for f in features:
+            key = f.name if isinstance(f, Feature) else f
+            if key not in declared or (isinstance(f, Feature) and f != declared[key]):
+                raise SessionError(f"feature {key!r} is not one the world declares as such; it has {sorted(declared)}")
+            chosen.append(declared[key])
+        behaviours, uses = {}, {}
+        for s, ref in refs.items():
+            (kind, target), = ref.items()
+            if kind == "atomic":
+                behaviours[s] = make_atomic(target)
+                continue
+            if self.library is None:
+                raise SessionError(f"state {s!r} is the automaton {target!r}, but the session has no library")
+            lib = Library(self.library)
+            behaviours[s] = lib.load(target)
+            uses[target] = entry_digest(lib.entry(target))
+        learner = dict(learner or {})
+        try:
+            model = TransitionLearner(**learner)
+            model.validate()
+        except (TypeError, ValueError) as exc:
+            raise SessionError(f"learner: {exc}") from None
+        self.automaton = Automaton(name, behaviours, chosen, learner=model)
+        self.automaton.examples = ExampleSet.from_list(jsonable(list(examples)))
+        self._begin = check_begin({
+            "op": "begin", "name": name, "states": refs, "features": [f.to_dict() for f in chosen],
+            "learner": model.get_params(), "examples": self.automaton.examples.to_list(), "uses": uses,
+            "seed": seed, "start": worlds.check_start(start), "world": dict(world_spec) if world_spec else None,
+            "library": str(self.library) if self.library else None,
+        }, "session")
+        worlds.reset(world, seed=seed, start=start)
+        self.trainer = Trainer(self.automaton, world)
+        self.tick = 0
+        self.episode = 0
+        self.last_transition: dict[str, Any] | None = None
+        self.last_directive_tick = -1
+        self.state_entered_tick = 0
+        self._history: deque[dict[str, Any]] = deque(maxlen=HISTORY_TICKS)
+        self._history.append(jsonable(world.observe()))
+        self.records: list[dict[str, Any]] = [self._begin]
+        self._observers: list[Observer] = []
+        self._owns_world = False
+        for obs in observers:
+            self.subscribe(obs, past=True)
+
+    # -- construction from the library or from records ------------------------------------------
+    @classmethod
+    def reopen(cls, world: World, *, library: str | Path, name: str, add_states: Mapping[str, Any] | None = None,
+               **kwargs: Any) -> "Session":
+        """A session that goes on training the library's automaton ``name`` (its examples kept).
+
+        ``add_states`` adds behaviours to the saved states (which lost the unused ones).
+        """
+        entry = Library(library).entry(name)
+        if entry["parameters"] or any(s["bindings"] for s in entry["states"].values()) or any("bindings" in f for f in entry["features"]):
+            raise SessionError(f"{library}: {name!r} uses parameters or bindings, which teleop sessions do not support")
+        states = {s: v["behavior"] for s, v in entry["states"].items()}
+        states.update(add_states or {})
+        features = [Feature.from_dict(f) for f in entry["features"]]
+        return cls(world, name=name, states=states, features=features, library=library, learner=entry["learner"],
+                   examples=entry["examples"], **kwargs)
+
+    @classmethod
+    def from_begin(cls, begin: Mapping[str, Any], *, world: World | None = None, library: str | Path | None = None,
+                   observers: Iterable[Observer] = ()) -> "Session":
+        """Rebuild a session from its ``begin`` record (world built from its spec unless given).
+
+        Raises :class:`SessionError` if a sub-automaton in the library is not the version recorded.
+        """
+        begin = check_begin(begin, "begin")
+        library = library if library is not None else begin.get("library")
+        for name, digest in begin["uses"].items():
+            if library is None:
+                raise SessionError(f"the session uses the automaton {name!r}; give the library that holds it")
+            found = entry_digest(Library(library).entry(name))
+            if found != digest:
+                raise SessionError(f"{library}: automaton {name!r} is not the version the session used (digest {found[:12]}, recorded {digest[:12]})")
+        owns = world is None
+        if owns:
+            if begin["world"] is None:
+                raise SessionError("the record names no world kind; pass the world to rebuild the session in")
+            world = worlds.make_world(begin["world"])
+        session = cls(world, name=begin["name"], states=begin["states"], features=[Feature.from_dict(f) for f in begin["features"]],
+                      library=library, learner=begin["learner"], examples=begin["examples"], seed=begin["seed"],
+                      start=begin["start"], world_spec=begin["world"], observers=observers)
+        session._owns_world = owns
+        return session
+
+    # -- observers -------------------------------------------------------------------------------
+    def subscribe(self, observer: Observer, *, past: bool = False) -> None:
+        """Call ``observer(record)`` for every record from now on (and, with ``past``, the earlier ones first)."""
+        with self._lock:
+            if past:
+                for record in self.records:
+                    observer(record)
+            self._observers.append(observer)
+
+    def unsubscribe(self, observer: Observer) -> None:
+        """Stop calling ``observer``."""
+        with self._lock:
+            self._observers.remove(observer)
+
+    def _emit(self, op: str, **fields: Any) -> dict[str, Any]:
+        record = {"op": op, "tick": self.tick, **jsonable(fields)}
+        self.records.append(record)
+        for observer in list(self._observers):
+            observer(record)
+        return record
+
+    # -- what the GUI and the demonstrators read --------------------------------------------------
+    @property
+    def name(self) -> str:
+        """The automaton's name."""
+        return self.automaton.name
+
+    @property
+    def state(self) -> str:
+        """The automaton's current state."""
+        return self.automaton.current
+
+    @property
+    def mode(self) -> str:
+        """``"training"`` or ``"testing"``."""
+        return self.trainer.mode
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """The states a directive may name: start, the chosen behaviours, done and failed."""
+        return self.automaton.state_names
+
+    @property
+    def tick_s(self) -> float:
+        """Simulated seconds per tick."""
+        return self.world.tick_s
+
+    def observation(self, ago: int = 0) -> dict[str, Any]:
+        """The world's features ``ago`` ticks ago (the oldest kept since the last reset if further back)."""
+        with self._lock:
+            if not isinstance(ago, int) or ago < 0:
+                raise ValueError(f"ago must be a non-negative number of ticks, got {ago!r}")
+            return dict(self._history[max(len(self._history) - 1 - ago, 0)])
+
+    def snapshot(self) -> dict[str, Any]:
+        """Everything a panel shows, JSON-ready: clock, mode, state, features, leaf distribution, examples."""
+        with self._lock:
+            auto = self.automaton
+            vector = auto.observe(self.world)
+            return jsonable({
+                "name": auto.name, "tick": self.tick, "time_s": self.world.time_s, "episode": self.episode,
+                "mode": self.mode, "state": self.state, "states": list(self.state_names), "features": vector,
+                "distribution": auto.distribution(self.state, vector), "n_examples": len(auto.examples),
+                "last_transition": self.last_transition, "can_undo": len(auto.examples) > 0,
+            })
+
+    # -- directives ------------------------------------------------------------------------------
+    def reset(self, *, seed: int, start: Any = None) -> None:
+        """Start a new episode: reset the world (seed, start) and the automaton to its start state."""
+        with self._lock:
+            worlds.reset(self.world, seed=seed, start=start)
+            self.trainer.restart()
+            self.episode += 1
+            self._history.clear()
+            self._history.append(jsonable(self.world.observe()))
+            self.last_transition = None
+            self.state_entered_tick = self.tick
+            self._emit("reset", seed=seed, start=worlds.check_start(start))
+
+    def direct(self, state: str) -> list[Example]:
+        """Perform ``state``'s behaviour; store examples (a correction, back to training, if testing)."""
+        with self._lock:
+            if state not in self.state_names:
+                raise SessionError(f"{state!r} is not a state of {self.name!r}; states: {list(self.state_names)}")
+            before = self.state
+            added = self.trainer.direct(state)
+            if self.state != before:
+                self.state_entered_tick = self.tick
+            self.last_directive_tick = self.tick
+            self._emit("direct", state=state, examples=[e.to_dict() for e in added])
+            return added
+
+    def test(self) -> None:
+        """Fit the classifiers from the examples and let the automaton drive."""
+        with self._lock:
+            self.trainer.test()
+            self._emit("test")
+
+    def train(self) -> None:
+        """Back to training: the automaton stays in its state until directed."""
+        with self._lock:
+            self.trainer.train()
+            self._emit("train")
+
+    def undo(self, k: int = 1) -> list[Example]:
+        """Drop the examples of the last ``k`` directives and go back to the state before them (training mode)."""
+        with self._lock:
+            removed = self.automaton.examples.undo(k)
+            origins = [e.state for e in removed if e.kind != "default"]
+            if origins:
+                self.automaton.switch(self.world, origins[0])
+                self.state_entered_tick = self.tick
+            self.trainer.train()
+            self._emit("undo", k=k, removed=len(removed))
+            return removed
+
+    def blame(self, *, state: str | None = None, features: Mapping[str, Any] | None = None, chosen: str | None = None) -> list[Example]:
+        """The examples behind a transition, nearest first (default: the last one the automaton chose)."""
+        with self._lock:
+            last = self.last_transition or {}
+            state, features, chosen = state or last.get("from"), features or last.get("features"), chosen or last.get("to")
+            if state is None or features is None or chosen is None or not self.automaton.fitted:
+                return []
+            return blame_examples(self.automaton.learner, self.automaton.examples.examples, state, features, chosen)
+
+    def forget(self, examples: Iterable[Example | Mapping[str, Any]]) -> None:
+        """Drop the given examples (as :meth:`blame` names them); refits if testing."""
+        with self._lock:
+            drop = [e if isinstance(e, Example) else Example.from_dict(e) for e in examples]
+            kept = list(self.automaton.examples.examples)
+            for e in drop:
+                if e not in kept:
+                    raise SessionError(f"forget: no such example in {self.name!r}: {e.to_dict()}")
+                kept.remove(e)
+            self.automaton.examples.remove(drop)
+            if self.mode == "testing":
+                self.automaton.fit()
+            self._emit("forget", examples=[e.to_dict() for e in drop])
+
+    def save(self) -> None:
+        """Fit and save the automaton to the library (its unused states discarded)."""
+        with self._lock:
+            if self.library is None:
+                raise SessionError(f"cannot save {self.name!r}: the session has no library")
+            self.automaton.fit()
+            Library(self.library).save(self.automaton)
+            self._emit("save", name=self.name, library=str(self.library))
+
+    # -- the clock -------------------------------------------------------------------------------
+    def step(self, n: int = 1) -> None:
+        """Advance ``n`` ticks: pulse the active behaviour (the automaton chooses first when testing)."""
+        with self._lock:
+            for _ in range(n):
+                self._step()
+
+    def _step(self) -> None:
+        auto = self.automaton
+        if self.mode == "testing":
+            before = auto.current
+            vector = auto.observe(self.world)
+            self.trainer.step()
+            chosen = "done" if auto.done else "failed" if auto.failed else auto.current
+            if chosen != before:
+                self.last_transition = jsonable({"from": before, "features": vector, "to": chosen, "tick": self.tick})
+                self.state_entered_tick = self.tick
+        else:
+            self.trainer.step()
+        self.tick += 1
+        self._history.append(jsonable(self.world.observe()))
+
+    # -- replay ----------------------------------------------------------------------------------
+    def apply(self, record: Mapping[str, Any], *, save: bool = True) -> None:
+        """Replay one recorded directive: advance the clock to its tick, then perform it.
+
+        With ``save=False`` a ``save`` record is noted but the library is not written (a resumed
+        journal's saves were already made). Raises :class:`ReplayDiverged` if a directive adds or
+        removes other examples than recorded.
+        """
+        with self._lock:
+            tick = record["tick"]
+            if tick < self.tick:
+                raise ReplayDiverged(f"record at tick {tick} comes after the session's tick {self.tick}")
+            self.step(tick - self.tick)
+            op = record["op"]
+            if op == "reset":
+                self.reset(seed=record["seed"], start=record["start"])
+            elif op == "direct":
+                added = [e.to_dict() for e in self.direct(record["state"])]
+                if "examples" in record and jsonable(added) != jsonable(record["examples"]):
+                    raise ReplayDiverged(f"tick {tick}: directing {record['state']!r} added {added}, recorded {record['examples']}")
+            elif op == "test":
+                self.test()
+            elif op == "train":
+                self.train()
+            elif op == "undo":
+                removed = self.undo(record["k"])
+                if "removed" in record and len(removed) != record["removed"]:
+                    raise ReplayDiverged(f"tick {tick}: undo removed {len(removed)} examples, recorded {record['removed']}")
+            elif op == "forget":
+                self.forget(record["examples"])
+            elif op == "save":
+                if save:
+                    self.save()
+                else:
+                    self._emit("save", name=self.name, **({"library": record["library"]} if "library" in record else {}))
+            else:
+                raise SessionError(f"cannot apply a record with op {op!r}")
+
+    def demonstration(self) -> dict[str, Any]:
+        """This session as one phase of a demonstration file (see :mod:`teleop.demonstration`)."""
+        with self._lock:
+            begin = {k: v for k, v in self._begin.items() if k not in ("op", "library")}
+            events = [{k: v for k, v in r.items() if k not in ("examples", "library") or r["op"] == "forget"} for r in self.records[1:]]
+            examples = self.automaton.examples.to_list()
+            return jsonable({**begin, "events": events, "end_tick": self.tick, "n_examples": len(examples),
+                             "examples_sha256": examples_digest(examples)})
+
+    def close(self) -> None:
+        """Close the observers that can be closed, and the world if the session built it."""
+        with self._lock:
+            for observer in self._observers:
+                if hasattr(observer, "close"):
+                    observer.close()
+            self._observers.clear()
+            if self._owns_world:
+                worlds.close(self.world)
+
+    def __enter__(self) -> "Session":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()

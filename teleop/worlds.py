@@ -1,0 +1,119 @@
+"""The world kinds a session, a demonstration or an evaluation can name, and what they share.
+
+A demonstration file or a journal says ``{"kind": "toy" | "humanoid", "params": {...}}``; this
+module builds that world, turns a start (``1``, ``2``, ``3`` or ``[x, y, yaw]``; ``None`` for the
+world's seeded default) into its reset options, and reads the ground truth an evaluation records
+(reached, fallen, distance to the ball). Both kinds use the paper's three start poses of
+:data:`humanoid.field.START_POSES`, so a toy-world evaluation is laid out like the humanoid's.
+The humanoid is imported only when asked for: it starts a physics engine.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Mapping
+
+from hfa.toy import ToyWorld
+from hfa.world import World
+from humanoid.field import start_pose
+
+_TOY_PARAMS = ("tick_s", "forward_m_s", "turn_deg_s", "drift_deg_s", "ball_radius_m", "reach_m")
+_HUMANOID_PARAMS = ("tick_s", "vision_hz", "servo_noise", "ball_height_m")
+KINDS = ("toy", "humanoid")
+
+
+def check_start(start: Any, where: str = "start") -> Any:
+    """A start in its JSON form (None, 1, 2, 3 or [x, y, yaw]); ValueError names ``where``."""
+    if start is None:
+        return None
+    try:
+        pose = start_pose(tuple(start) if isinstance(start, list) else start)
+    except ValueError as exc:
+        raise ValueError(f"{where}: {exc}") from None
+    return start if isinstance(start, int) else [float(v) for v in pose]
+
+
+def parse_starts(text: str) -> list[Any]:
+    """``"1,2,3"`` or ``"x,y,yaw;x,y,yaw"`` (a single pose needs a ``;`` or a decimal point) as starts."""
+    if ";" in text or "." in text or "-" in text:
+        starts = [[float(v) for v in part.split(",")] for part in text.split(";") if part.strip()]
+    else:
+        starts = [int(v) for v in text.split(",") if v.strip()]
+    if not starts:
+        raise ValueError(f"--starts: no start in {text!r}")
+    return [check_start(s, f"--starts {text!r}") for s in starts]
+
+
+def start_label(start: Any) -> str:
+    """How a start is named in results and plots."""
+    if start is None:
+        return "random"
+    if isinstance(start, int):
+        return str(start)
+    return ",".join(f"{v:g}" for v in start)
+
+
+def check_spec(spec: Any, where: str = "world") -> dict[str, Any]:
+    """A world spec ``{"kind", "params"}`` with known kind and parameter names; ValueError names the field."""
+    if not isinstance(spec, Mapping):
+        raise ValueError(f"{where}: must be an object with 'kind' and 'params', got {spec!r}")
+    unknown = set(spec) - {"kind", "params"}
+    if unknown:
+        raise ValueError(f"{where}: unknown keys {sorted(unknown)}")
+    kind = spec.get("kind")
+    if kind not in KINDS:
+        raise ValueError(f"{where}.kind: must be one of {list(KINDS)}, got {kind!r}")
+    params = spec.get("params", {})
+    allowed = _TOY_PARAMS if kind == "toy" else _HUMANOID_PARAMS
+    if not isinstance(params, Mapping):
+        raise ValueError(f"{where}.params: must be an object, got {params!r}")
+    for key, value in params.items():
+        if key not in allowed:
+            raise ValueError(f"{where}.params.{key}: not a parameter of the {kind} world; known: {list(allowed)}")
+        if isinstance(value, bool) != (key == "servo_noise") or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ValueError(f"{where}.params.{key}: {value!r} is not a valid value")
+    return {"kind": kind, "params": dict(params)}
+
+
+def make_world(spec: Mapping[str, Any]) -> World:
+    """Build the world a spec describes (checked first)."""
+    spec = check_spec(spec)
+    if spec["kind"] == "toy":
+        return ToyWorld(**spec["params"])
+    from humanoid.world import HumanoidWorld
+
+    return HumanoidWorld(**spec["params"])
+
+
+def kind_of(world: World) -> str | None:
+    """The kind name of a world built here, or None for any other world."""
+    if type(world) is ToyWorld:
+        return "toy"
+    if type(world).__name__ == "HumanoidWorld" and type(world).__module__ == "humanoid.world":
+        return "humanoid"
+    return None
+
+
+def reset(world: World, *, seed: int, start: Any) -> None:
+    """Reset ``world`` with the given seed at a start (None: the world's own seeded start)."""
+    start = check_start(start)
+    kind = kind_of(world)
+    if start is None:
+        world.reset(seed=seed)
+    elif kind == "toy":
+        world.reset(seed=seed, options={"pose": start_pose(tuple(start) if isinstance(start, list) else start)})
+    else:
+        world.reset(seed=seed, options={"start": tuple(start) if isinstance(start, list) else start})
+
+
+def outcome(world: World) -> dict[str, Any]:
+    """Ground truth at the end of a run: reached, fell, final distance to the ball (evaluation only)."""
+    distance = world.ball_distance_m() if hasattr(world, "ball_distance_m") else world.distance()
+    fell = bool(world.fallen()) if hasattr(world, "fallen") else False
+    return {"reached": bool(world.reached()), "fell": fell, "final_distance_m": round(float(distance), 4)}
+
+
+def close(world: World) -> None:
+    """Release what the world holds (the humanoid's physics client)."""
+    if hasattr(world, "close"):
+        world.close()
