@@ -1,7 +1,8 @@
 """``hfa camera-views``: a PNG of what the robot's two cameras see from a start pose.
 
 Each view is rendered at 320x240 and run through the same blob detector as the head, whose
-bounding box is drawn; the title gives what the head reports to the learner.
+bounding box is drawn; the title gives what the head reports to the learner. The simulator is
+imported only when the command runs, so ``hfa`` itself starts without it.
 """
 
 from __future__ import annotations
@@ -11,11 +12,6 @@ import os
 import sys
 import tempfile
 from pathlib import Path
-
-from humanoid.blobs import largest_blob, orange_mask
-from humanoid.camera import Window, render
-from humanoid.field import start_pose
-from humanoid.vision import MASTER, SLAVE
 
 VIEW_WIDTH_PX = 320
 
@@ -27,6 +23,10 @@ def write_views(world, out_path: str | os.PathLike, *, caption: str = "") -> Pat
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.patches import Rectangle
+
+    from humanoid.blobs import largest_blob, orange_mask
+    from humanoid.camera import Window, render
+    from humanoid.vision import MASTER, SLAVE
 
     poses = world.robot.camera_poses()
     window = Window.full(VIEW_WIDTH_PX)
@@ -66,6 +66,7 @@ def write_views(world, out_path: str | os.PathLike, *, caption: str = "") -> Pat
 
 
 def _run(args: argparse.Namespace) -> int:
+    from humanoid.field import start_pose
     from humanoid.world import HumanoidWorld
 
     try:

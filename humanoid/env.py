@@ -1,5 +1,7 @@
 """``humanoid/BallServo-v0``: the paper's visual-servoing task as a Gymnasium environment.
 
+``import humanoid`` registers it: ``gymnasium.make("humanoid/BallServo-v0")``.
+
 The same :class:`~humanoid.world.HumanoidWorld` the automata run in: an action starts one of the
 atomic behaviours (walk_forward, turn_left, turn_right, stop) exactly as an automaton's transition
 would, and the observation is the vision features.
@@ -126,6 +128,3 @@ class BallServoEnv(gym.Env):
     def close(self):
         """Release the physics client; safe to call twice."""
         self.world.close()
-
-
-gym.register(id="humanoid/BallServo-v0", entry_point="humanoid.env:BallServoEnv")

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import humanoid.env  # noqa: F401  (registers humanoid/BallServo-v0)
-from humanoid.env import ACTIONS
+import humanoid  # noqa: F401  (registers humanoid/BallServo-v0)
+from humanoid.env import ACTIONS, BallServoEnv
 
 
 @pytest.fixture(scope="module")
@@ -42,7 +42,7 @@ def test_reaching_the_ball_ends_the_episode_with_reward_one(env):
 
 
 def test_step_before_reset_and_bad_actions_are_refused():
-    e = humanoid.env.BallServoEnv(render_mode="rgb_array")
+    e = BallServoEnv(render_mode="rgb_array")
     try:
         with pytest.raises(gym.error.ResetNeeded):
             e.step(0)
