@@ -37,7 +37,9 @@ class BallServoEnv(gym.Env):
     Observations are a Dict of the vision features: continuous ones as float32 Boxes of shape
     (1,), categorical ones as Discrete indices into their values (``camera``: 0 master, 1 slave,
     2 none). The reward is 1 on the tick the robot reaches the ball, else 0; the episode
-    terminates on reaching the ball or falling, and is truncated after ``time_limit_s``.
+    terminates on reaching the ball or falling, and is truncated after ``time_limit_s``. ``info``
+    carries ground truth for evaluation (``ball_distance_m``, ``fallen``, ``time_s``), never the
+    observation.
 
     Args:
         start: Start pose (1, 2, 3 or ``(x, y, yaw)``); None draws one of the three per episode.
