@@ -31,6 +31,12 @@ class HumanoidWorld(World):
         lesions: Passed to the robot.
         ball_height_m: Height of the ball's centre; None puts it at the robot's camera height.
         seed: Seed used when :meth:`reset` gets none.
+
+    Attributes:
+        robot: The :class:`~humanoid.robot.Robot` (also ``body``), rebuilt by every reset.
+        field: The :class:`~humanoid.field.Field`, rebuilt by every reset.
+        sighting: The head's latest :class:`~humanoid.vision.Sighting`.
+        client_id: The pybullet client (None once closed).
     """
 
     def __init__(self, *, tick_s: float = 0.1, vision_hz: float = 10.0, vision: StereoVision | None = None, servo_noise: bool = False, lesions=None, ball_height_m: float | None = None, seed=None):

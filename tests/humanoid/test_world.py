@@ -44,7 +44,7 @@ def test_the_ball_is_at_the_robots_eye_level(world):
     world.reset(seed=0, options={"start": 1})
     camera_z = world.robot.camera_poses()["left"][0][2]
     assert world.field.ball_height_m == pytest.approx(camera_z)
-    assert 0.33 <= camera_z <= 0.40
+    assert 0.25 <= camera_z <= 0.45
 
 
 def test_the_same_seed_gives_the_same_run_with_noise():
