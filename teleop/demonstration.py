@@ -124,9 +124,9 @@ def _check(doc: Any) -> dict[str, Any]:
     return doc
 
 
-def duration_s(demo: Mapping[str, Any], tick_s: float) -> float:
+def duration_s(demo: Mapping[str, Any]) -> float:
     """Simulated time the demonstration takes, all phases together."""
-    return sum(phase["end_tick"] for phase in demo["phases"]) * tick_s
+    return sum(phase["end_tick"] for phase in demo["phases"]) * worlds.tick_s(demo["world"])
 
 
 def replay(demo: Mapping[str, Any], *, library: str | os.PathLike, save_name: str | None = None, world: World | None = None,

@@ -75,6 +75,11 @@ def check_spec(spec: Any, where: str = "world") -> dict[str, Any]:
     return {"kind": kind, "params": dict(params)}
 
 
+def tick_s(spec: Mapping[str, Any]) -> float:
+    """Seconds per tick of the world a spec describes (both kinds default to 0.1 s)."""
+    return float(check_spec(spec)["params"].get("tick_s", 0.1))
+
+
 def make_world(spec: Mapping[str, Any]) -> World:
     """Build the world a spec describes (checked first)."""
     spec = check_spec(spec)

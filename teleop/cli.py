@@ -1,0 +1,146 @@
+"""The teleop subcommands of ``hfa``: ``replay``, ``eval`` and ``record-demo`` (entry points in pyproject.toml)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from rich.progress import Progress
+
+from teleop import demonstration, evaluation, worlds
+from teleop.errors import Error
+
+
+class CommandError(Error, ValueError):
+    """Bad command-line input."""
+
+
+def _checked(fn):
+    def run(args: argparse.Namespace) -> int:
+        try:
+            return fn(args)
+        except (ValueError, KeyError) as exc:
+            if isinstance(exc, Error):
+                raise
+            raise CommandError(str(exc)) from None
+
+    return run
+
+
+def _tick_bar(progress: Progress, total_s: float, tick_s: float):
+    task = progress.add_task("simulated s", total=total_s)
+
+    def on_tick(session) -> None:
+        if session.tick % 10 == 0:
+            progress.update(task, completed=min(total_s, session.tick * tick_s))
+
+    return on_tick
+
+
+@_checked
+def _replay(args: argparse.Namespace) -> int:
+    demo = demonstration.load(args.demo)
+    t0 = time.perf_counter()
+    phases = demonstration.replay(demo, library=args.library, save_name=args.save)
+    out = {"demo": args.demo, "library": args.library, "phases": phases, "examples_match": all(p["examples_match"] for p in phases),
+           "wall_time_s": round(time.perf_counter() - t0, 2)}
+    if args.json:
+        print(json.dumps(out))
+    else:
+        for p in phases:
+            saved = f", saved as {p['name']!r}" if p["saved"] else ""
+            print(f"{p['name']}: {p['n_examples']} examples, {'identical to' if p['examples_match'] else 'DIFFERENT FROM'} the recorded ones{saved}")
+    return 0 if out["examples_match"] else 1
+
+
+@_checked
+def _eval(args: argparse.Namespace) -> int:
+    if args.demo:
+        spec = demonstration.load(args.demo)["world"]
+    else:
+        spec = {"kind": args.world, "params": {}}
+    figures = evaluation.evaluate(args.library, args.name, world=spec, starts=worlds.parse_starts(args.starts), trials=args.trials,
+                                  time_limit_s=args.time_limit, seed=args.seed, n_jobs=args.jobs, progress=True)
+    if args.out:
+        figures["files"] = evaluation.write_results(figures, args.out)
+    if args.json:
+        print(json.dumps({k: v for k, v in figures.items() if k != "trials"}))
+    else:
+        for label, r in figures["per_start"].items():
+            print(f"start {label}: reached {r['n_reached']}/{r['n_trials']}, median {r['median_time_s']} s, fell {r['n_fell']}, "
+                  f"median final distance {r['median_final_distance_m']} m")
+        print(f"overall: {figures['success_rate']:.0%} reached, median {figures['median_time_s']} s, {figures['wall_time_s']} s wall")
+        if args.out:
+            print(f"wrote {', '.join(figures['files'].values())}", file=sys.stderr)
+    return 0
+
+
+@_checked
+def _record(args: argparse.Namespace) -> int:
+    from teleop import recording
+
+    spec = {"kind": args.world, "params": {}}
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory() as tmp, Progress(transient=True) as progress:
+        library = args.library or str(Path(tmp) / "library.json")
+        demo = recording.record(args.recipe, world=spec, library=library, journal_dir=args.journal_dir,
+                                on_tick=_tick_bar(progress, recording.MAX_DEMO_S, worlds.tick_s(spec)))
+    duration = demonstration.duration_s(demo)
+    if duration > recording.MAX_DEMO_S:
+        raise CommandError(f"the {args.recipe} demonstration took {duration:.1f} s of simulated time, more than {recording.MAX_DEMO_S} s")
+    demonstration.write(args.out, demo)
+    out = {"out": args.out, "recipe": args.recipe, "world": spec, "simulated_s": round(duration, 1),
+           "phases": [{"name": p["name"], "n_examples": p["n_examples"], "n_directives": sum(e["op"] == "direct" for e in p["events"])} for p in demo["phases"]],
+           "wall_time_s": round(time.perf_counter() - t0, 2)}
+    if args.json:
+        print(json.dumps(out))
+    else:
+        for p in out["phases"]:
+            print(f"{p['name']}: {p['n_examples']} examples from {p['n_directives']} directives")
+        print(f"wrote {args.out}: {out['simulated_s']} s simulated, {out['wall_time_s']} s wall")
+    return 0
+
+
+def add_replay_parser(subparsers) -> None:
+    """Register ``hfa replay``."""
+    p = subparsers.add_parser("replay", help="replay a demonstration in the simulator and save what it teaches")
+    p.add_argument("demo", help="the demonstration file (JSON)")
+    p.add_argument("--library", required=True, help="library file to save the automata to (and read used ones from)")
+    p.add_argument("--save", metavar="NAME", help="name for the last phase's automaton (default: the recorded name)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_replay)
+
+
+def add_eval_parser(subparsers) -> None:
+    """Register ``hfa eval``."""
+    p = subparsers.add_parser("eval", help="run a library automaton from start poses; success and time to reach")
+    p.add_argument("name", help="the automaton")
+    p.add_argument("--library", required=True, help="the library file")
+    p.add_argument("--world", choices=worlds.KINDS, default="humanoid", help="world kind (default: humanoid)")
+    p.add_argument("--demo", help="take the world kind and parameters from this demonstration file instead")
+    p.add_argument("--starts", default="1,2,3", help='start poses: "1,2,3" or "x,y,yaw;x,y,yaw" (metres, radians)')
+    p.add_argument("--trials", type=int, default=10, help="trials per start pose")
+    p.add_argument("--time-limit", type=float, default=120.0, help="simulated seconds per trial")
+    p.add_argument("--seed", type=int, default=0, help="seed of the first trial (trial i: seed + i)")
+    p.add_argument("--jobs", type=int, default=-1, help="worker processes (-1: one per core)")
+    p.add_argument("--out", help="directory for trials.json, trials.csv and time_to_reach.png")
+    p.add_argument("--json", action="store_true", help="print one JSON object (without the per-trial list)")
+    p.set_defaults(func=_eval)
+
+
+def add_record_parser(subparsers) -> None:
+    """Register ``hfa record-demo``."""
+    from teleop.recording import RECIPES
+
+    p = subparsers.add_parser("record-demo", help="record a shipped demonstration with the scripted expert")
+    p.add_argument("recipe", choices=sorted(RECIPES))
+    p.add_argument("--out", required=True, help="the demonstration file to write")
+    p.add_argument("--world", choices=worlds.KINDS, default="humanoid", help="world kind (default: humanoid)")
+    p.add_argument("--library", help="also keep the taught automata in this library (default: a temporary one)")
+    p.add_argument("--journal-dir", help="journal each phase to DIR/NAME.jsonl")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_record)

@@ -1,0 +1,87 @@
+"""The shipped demonstrations, and how ``hfa record-demo`` makes them again.
+
+Both are made by :class:`teleop.demonstrators.ExpertDemonstrator` (the paper's forwardL/forwardR
+protocol with a person's reaction delay), training first and then correcting the automaton while
+it drives, from the paper's three start poses:
+
+* ``ball-servo``: the 4-state automaton ``ball_servo`` (left, right, forwardL, forwardR over the
+  ball's x and visibility).
+* ``approach-and-stop``: the paper's hierarchy. Phase 1 trains and saves ``approach`` (the same
+  4-state servo); phase 2 trains ``approach_and_stop`` with the states ``approach`` (the saved
+  automaton) and ``stop``, over the ball's size: approach until the ball is big enough, then stop.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+from teleop import demonstration, worlds
+from teleop.demonstrators import ExpertDemonstrator, StopWhenBigDemonstrator, ball_size_at
+from teleop.journal import Journal
+from teleop.script import Episode, run
+from teleop.session import Session
+
+BALL_SERVO_STATES = {"left": "turn_left", "right": "turn_right", "forwardL": "walk_forward", "forwardR": "walk_forward"}
+BALL_SERVO_FEATURES = ("ball_x", "ball_visible")
+"""The ball's size is left out of the servo: it would let trees split on distance (docs/decisions.md)."""
+STOP_DISTANCE_M = 0.27
+"""Where the hierarchy's demonstrator stops the robot: inside the 15-40 cm the task asks for."""
+
+SERVO_PLAN = [
+    Episode(seed=11, start=1), Episode(seed=12, start=2), Episode(seed=13, start=3),
+    Episode(seed=14, start=2, test=True), Episode(seed=15, start=3, test=True), Episode(seed=16, start=1, test=True),
+]
+APPROACH_PLAN = SERVO_PLAN[:2] + [Episode(seed=13, start=3, test=True), Episode(seed=14, start=2, test=True)]
+STOP_PLAN = [
+    Episode(seed=21, start=1, end_state="stop", time_limit_s=45.0),
+    Episode(seed=22, start=3, test=True, end_state="stop", time_limit_s=45.0),
+]
+MAX_DEMO_S = 300.0
+"""A shipped demonstration lasts at most five minutes of simulated time, as the paper's novices trained."""
+
+
+def _session(world, spec, library, journal_dir, first: Episode, **kwargs: Any) -> Session:
+    observers = [Journal(Path(journal_dir) / f"{kwargs['name']}.jsonl")] if journal_dir else []
+    return Session(world, library=library, seed=first.seed, start=first.start, world_spec=spec, observers=observers, **kwargs)
+
+
+def _play(session: Session, demonstrator, plan, on_tick) -> Session:
+    try:
+        return run(session, demonstrator, plan, on_tick=on_tick)
+    finally:
+        session.close()
+
+
+def ball_servo(world, spec, library, *, journal_dir=None, on_tick=None) -> list[Session]:
+    """Record the 4-state ball-servo automaton."""
+    s = _session(world, spec, library, journal_dir, SERVO_PLAN[0], name="ball_servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES)
+    return [_play(s, ExpertDemonstrator(), SERVO_PLAN, on_tick)]
+
+
+def approach_and_stop(world, spec, library, *, journal_dir=None, on_tick=None) -> list[Session]:
+    """Record "approach", then "approach until the ball is big enough, then stop" on top of it."""
+    first = _session(world, spec, library, journal_dir, APPROACH_PLAN[0], name="approach", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES)
+    _play(first, ExpertDemonstrator(), APPROACH_PLAN, on_tick)
+    second = _session(world, spec, library, journal_dir, STOP_PLAN[0], name="approach_and_stop",
+                      states={"approach": {"automaton": "approach"}, "stop": "stop"}, features=("ball_size", "ball_visible"))
+    _play(second, StopWhenBigDemonstrator(stop_size_px=ball_size_at(STOP_DISTANCE_M)), STOP_PLAN, on_tick)
+    return [first, second]
+
+
+RECIPES: dict[str, Callable[..., list[Session]]] = {"ball-servo": ball_servo, "approach-and-stop": approach_and_stop}
+
+
+def record(recipe: str, *, world: Mapping[str, Any], library: str | os.PathLike, journal_dir=None, on_tick=None) -> dict[str, Any]:
+    """Run a recipe in a world of the given spec and return its demonstration (checked)."""
+    if recipe not in RECIPES:
+        raise ValueError(f"unknown demonstration {recipe!r}; known: {sorted(RECIPES)}")
+    spec = worlds.check_spec(world)
+    w = worlds.make_world(spec)
+    try:
+        sessions = RECIPES[recipe](w, spec, library, journal_dir=journal_dir, on_tick=on_tick)
+    finally:
+        worlds.close(w)
+    note = f"recorded by `hfa record-demo {recipe} --world {spec['kind']}` with the scripted expert (reaction 0.3 s)"
+    return demonstration.build(spec, sessions, note=note)
