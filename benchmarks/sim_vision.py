@@ -1,9 +1,11 @@
 """Speed and range of the stereo vision: ``hfa bench vision``, and :func:`rtf_vision` for ``benchmarks.sim``.
 
 ``rtf_vision`` is the real-time factor of the whole simulation (physics, gait, vision at 10 Hz)
-while a feature-driven servo finds and approaches the ball from start pose 2 (facing away), so
-the run mixes searching (both cameras, full views) and tracking (master, small windows). The
-baseline is the same run with the vision switched off (one frame per ten simulated seconds).
+while a feature-driven servo finds and approaches the ball for 10 s from each start pose, so the
+runs mix searching (pose 2: both cameras, full views) and tracking (poses 1 and 3: the master,
+small windows). The
+baseline replays the same motions with the vision switched off (one frame per ten simulated
+seconds), so it walks the same walk.
 """
 
 from __future__ import annotations
@@ -21,7 +23,8 @@ from humanoid.field import build_field
 from humanoid.vision import StereoVision
 
 EYE_M = 0.36
-EPISODE_S = 20.0
+EPISODE_S = 10.0
+STARTS = (1, 2, 3)
 
 
 def _servo(features) -> Motion:
@@ -49,20 +52,27 @@ class _TimedVision(StereoVision):
         return sighting
 
 
-def _episode(vision_hz: float, seed: int) -> dict:
+def _episode(vision_hz: float, start: int, seed: int, motions: list[Motion] | None = None) -> dict:
     """One servo episode of :data:`EPISODE_S` (whatever happens in it): its real-time factor, the
-    closest it came to the ball, and the vision's share."""
+    closest it came to the ball, the vision's share, and the motions commanded. With ``motions``
+    it replays them instead of servoing, so a run without vision repeats the same walk."""
     from humanoid.world import HumanoidWorld
 
     vision = _TimedVision()
     world = HumanoidWorld(vision_hz=vision_hz, vision=vision, seed=seed)
     try:
-        world.reset(seed=seed, options={"start": 2})
+        world.reset(seed=seed, options={"start": start})
         closest_m = world.ball_distance_m()
         vision.seconds, vision.n_frames = 0.0, 0
+        commanded: list[Motion] = []
         t0 = time.perf_counter()
         while world.time_s < EPISODE_S - 1e-9:
-            world.body.locomote(Motion.STOP if world.reached() else _servo(world.observe()))
+            if motions is not None:
+                motion = motions[len(commanded)]
+            else:
+                motion = Motion.STOP if world.reached() else _servo(world.observe())
+            commanded.append(motion)
+            world.body.locomote(motion)
             world.tick()
             closest_m = min(closest_m, world.ball_distance_m())
         wall_s = time.perf_counter() - t0
@@ -71,18 +81,21 @@ def _episode(vision_hz: float, seed: int) -> dict:
             "closest_m": closest_m,
             "vision_ms_per_sim_s": vision.seconds * 1000 / world.time_s,
             "frames_per_sim_s": vision.n_frames / world.time_s,
+            "motions": commanded,
         }
     finally:
         world.close()
 
 
 def rtf_vision(*, repeats: int, progress: bool) -> dict:
-    """Real-time factor with vision at 10 Hz and without (baseline: a frame per 10 s), medians of
-    ``repeats`` episodes, with the vision's own cost per simulated second."""
+    """Real-time factor with vision at 10 Hz, and of the same walk replayed with the vision off
+    (baseline: a frame per 10 s); medians of ``repeats`` episodes from each start pose, with the
+    vision's own cost."""
     runs, baseline = [], []
-    for k in tqdm(range(repeats), desc="rtf_vision", disable=not progress):
-        runs.append(_episode(10.0, seed=k))
-        baseline.append(_episode(0.1, seed=k)["rtf"])
+    for k in tqdm(range(repeats * len(STARTS)), desc="rtf_vision", disable=not progress):
+        start = STARTS[k % len(STARTS)]
+        runs.append(_episode(10.0, start, seed=k))
+        baseline.append(_episode(0.1, start, seed=k, motions=runs[-1]["motions"])["rtf"])
 
     def median(key):
         return statistics.median(r[key] for r in runs)
