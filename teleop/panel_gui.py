@@ -26,7 +26,13 @@ class Controls:
     def __init__(self, server, enqueue: Callable[..., None], *, behaviours: list[str], features: list[str]) -> None:
         self.server, self.gui, self.enqueue = server, server.gui, enqueue
         gui = self.gui
+        gui.configure_theme(control_width="large")
         self.status = gui.add_markdown("Starting…")
+        with gui.add_folder("Previous session", visible=False) as self.resume:
+            self.resume_md = gui.add_markdown("")
+            gui.add_button("Resume it", color="green").on_click(lambda _: enqueue("resume"))
+            gui.add_button("Start a new session").on_click(lambda _: enqueue("fresh"))
+        self.diagram = gui.add_html("")
         with gui.add_folder("Drive (the WiiMote)"):
             self.drive = gui.add_folder("States", expand_by_default=True)
             self.mode = gui.add_button_group("Mode (T)", ["train", "test"])
@@ -54,8 +60,7 @@ class Controls:
             self.speed.on_update(lambda _: enqueue("speed", factor=self.speed.value))
             self.follow = gui.add_checkbox("Camera follows the robot", True)
         with gui.add_folder("Library"):
-            self.save_name = gui.add_text("Save as", "ball_servo")
-            self._button("Save to library", "save", None, name=lambda: self.save_name.value)
+            self.save = self._button("Save to library", "save", None)
             self.entries = gui.add_dropdown("Automata", ["(empty)"])
             self._button("Load to test", "load", None, name=lambda: self.entries.value, purpose="test")
             self._button("Load to train further", "load", None, name=lambda: self.entries.value, purpose="train")
@@ -64,6 +69,8 @@ class Controls:
             upload = gui.add_upload_button("Upload library file", mime_type="application/json")
             upload.on_upload(lambda _: enqueue("upload", filename=upload.value.name, content=upload.value.content))
             self.library_md = gui.add_markdown("")
+        self.live = gui.add_folder("Features (last 10 s)")
+        self.cameras = gui.add_folder("Cameras")
         self._state_buttons: list[Any] = []
 
     def _button(self, label: str, op: str, hotkey: str | None, *, color: str | None = None, client: bool = False, **args):

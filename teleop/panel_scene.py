@@ -126,9 +126,27 @@ def make_scene(server, world):
     return PybulletScene(server, world) if hasattr(world, "client_id") else ToyScene(server, world)
 
 
-def follow(client, pose: tuple[float, float, float], *, distance_m: float = 1.2, height_m: float = 0.7) -> None:
-    """Put ``client``'s camera behind and above the robot, looking at it."""
-    x, y, yaw = pose
-    target = np.array([x, y, 0.25])
-    client.camera.position = target + np.array([-distance_m * math.cos(yaw), -distance_m * math.sin(yaw), height_m])
-    client.camera.look_at = target
+class FollowCamera:
+    """Keeps every tab's camera at its offset from the robot as the robot moves; tabs may still orbit."""
+
+    def __init__(self, *, distance_m: float = 1.2, height_m: float = 0.7) -> None:
+        self.distance_m, self.height_m = distance_m, height_m
+        self._targets: dict[int, np.ndarray] = {}
+
+    def reset(self) -> None:
+        """Put every camera behind the robot again on the next update."""
+        self._targets.clear()
+
+    def update(self, clients: dict, pose: tuple[float, float, float]) -> None:
+        x, y, yaw = pose
+        target = np.array([x, y, 0.25])
+        for client_id, client in clients.items():
+            last = self._targets.get(client_id)
+            if last is None:
+                back = np.array([-self.distance_m * math.cos(yaw), -self.distance_m * math.sin(yaw), self.height_m])
+                client.camera.position, client.camera.look_at = target + back, target
+            elif not np.allclose(last, target):
+                moved = target - last
+                position, look_at = client.camera.position + moved, client.camera.look_at + moved
+                client.camera.position, client.camera.look_at = position, look_at
+            self._targets[client_id] = target
