@@ -32,15 +32,16 @@ def ball_servo_automaton(*, stateless: bool = False, name: str = "ball_servo") -
 
 
 def demonstrate(automaton: Automaton, world: ToyWorld, *, seeds: list[int], n_training: int,
-                time_limit_s: float = 60.0) -> Automaton:
+                time_limit_s: float = 60.0, demonstrator=None) -> Automaton:
     """Train ``automaton`` with the scripted demonstrator, one episode per seed; returns it fitted.
 
     The first ``n_training`` episodes are pure training (the demonstrator directs every move); in
     the others the automaton drives and the demonstrator corrects it whenever it disagrees, as the
-    paper's demonstrators did in testing mode.
+    paper's demonstrators did in testing mode. ``demonstrator.choose(current, features)`` gives
+    the state to direct (default: the forwardL/forwardR protocol).
     """
     trainer = Trainer(automaton, world)
-    demonstrator = ForwardLRDemonstrator()
+    demonstrator = demonstrator or ForwardLRDemonstrator()
     for episode, seed in enumerate(seeds):
         world.reset(seed=seed)
         trainer.restart()
