@@ -2,8 +2,11 @@
 
 Each foot's pose is a function of the gait phase, in a "level" frame at the hip centre: on the
 ground a foot slides back (and turns) linearly relative to the hips, in the air it swings forward
-on a smooth arc. The torso rolls over the supporting foot (the legs have no ankle roll, so weight
-shifts by leaning the trunk). Step length, turn per step and stepping amplitude move toward the
+on a smooth arc. The legs have hip yaw and ankle roll but no hip roll, so the weight shifts
+sideways by leaning the whole body over the ankles (the ankle rolls keep the soles flat), following
+the linear inverted pendulum whose zero-moment point steps from sole to sole. Turning comes from
+the hip yaws: the feet turn relative to the hips while on the ground, the way a step is taken.
+Step length, turn and stepping amplitude move toward the
 command's values at bounded rates, so any command can follow any other at any tick. Foot poses
 go through :class:`humanoid.kinematics.Kinematics` inverse kinematics to joint targets; the
 robot moves only through those targets.
@@ -24,7 +27,7 @@ from humanoid.urdf import LEG_JOINTS, NECK_JOINTS, SIDES, joint_names
 class GaitParams:
     """Tuning of the walk. Lengths in metres, angles in radians, times in seconds."""
 
-    step_period_s: float = 0.25
+    step_period_s: float = 0.2
     """One step (half a cycle)."""
     double_support: float = 0.2
     """Fraction of each step with both feet on the ground."""
@@ -32,17 +35,25 @@ class GaitParams:
     height_m: float = 0.155
     """Hip-pitch axis above the soles."""
     foot_x_m: float = 0.0
-    foot_y_m: float = 0.027
-    """Each sole's lateral distance from the hip centre."""
+    hip_spacing_m: float = 0.054
+    """Distance between the hip-yaw axes (the legs swing in planes this far apart)."""
     trunk_pitch_rad: float = 0.06
-    sway_roll_rad: float = 0.14
+    zmp_y_m: float = 0.022
+    """Where the sideways sway puts the zero-moment point: this far out from the hip centre, over the supporting sole."""
+    sway_gain: float = 1.0
+    """Lean per centre-of-mass travel, as a multiple of what a rigid body's lean would need."""
     sway_lead: float = 0.0
-    """Fraction of a cycle by which the trunk's roll leads the steps."""
+    """Fraction of a cycle by which the sway leads the steps (makes up for the servos' lag)."""
     step_length_m: float = 0.025
     """Forward travel of a sole relative to the hips during one ground phase."""
-    turn_step_rad: float = 0.16
+    turn_step_rad: float = 0.13
+    """Turn of a sole relative to the hips during one ground phase (positive: the robot turns left)."""
     ramp_s: float = 0.4
     """Time for the amplitude, step length or turn to go from zero to full."""
+    gyro_roll_gain: float = 0.0
+    """Ankle-roll target offset per torso roll rate (rad per rad/s): damps rocking."""
+    gyro_pitch_gain: float = 0.0
+    """Ankle-pitch target offset per torso pitch rate (rad per rad/s)."""
     arm_pitch_rad: float = 0.0
     arm_roll_rad: float = 0.15
     elbow_rad: float = -0.3
@@ -64,6 +75,8 @@ class Gait:
         self.names = joint_names()
         self._leg_joints = [f"{s}_{j}" for s in SIDES for j in LEG_JOINTS]
         self._q_index = np.array([kinematics.joint_q_index(n) for n in self.names])
+        self._roll_joints = [self.names.index(f"{s}_ankle_roll") for s in SIDES]
+        self._pitch_joints = [self.names.index(f"{s}_ankle_pitch") for s in SIDES]
         self.motion = Motion.STOP
         self.reset()
 
@@ -74,9 +87,13 @@ class Gait:
         self.step_length_m = 0.0
         self.turn_rad = 0.0
         self.motion = Motion.STOP
+        self._omega, self._com_height_m = 0.0, 1.0
         self._q = self.kinematics.configuration(self._fixed_joints())
         self._q = self._solve(self._q)
         self._q = self._solve(self._q)
+        com_height_m = self.kinematics.centre_of_mass(self._q)[2] - self.kinematics.frame_pose(self._q, "l_sole")[0][2]
+        self._com_height_m = float(com_height_m)
+        self._omega = float(np.sqrt(9.81 / com_height_m))
 
     def _fixed_joints(self) -> dict[str, float]:
         p = self.params
@@ -123,16 +140,34 @@ class Gait:
             return -np.cos(np.pi * u), np.sin(np.pi * u)
         return 1.0 - 2.0 * (leg_phase - swing) / ground, 0.0
 
+    def _lateral_com_m(self) -> float:
+        """Sideways centre of mass of the linear inverted pendulum whose ZMP steps between the soles.
+
+        The ZMP moves to the right sole in the middle of the double support before the left foot
+        swings, and back half a cycle later; in between the pendulum's periodic solution is
+        ``y_zmp * (1 - cosh(w (t - T/2)) / cosh(w T/2))`` with ``w = sqrt(g / com_height)``.
+        """
+        p = self.params
+        switch = (self.phase + p.double_support / 4.0 + p.sway_lead) % 1.0
+        side = -1.0 if switch < 0.5 else 1.0
+        t = (switch % 0.5) * 2.0 * p.step_period_s
+        half = p.step_period_s / 2.0
+        return side * p.zmp_y_m * (1.0 - np.cosh(self._omega * (t - half)) / np.cosh(self._omega * half))
+
     def _targets(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         p = self.params
-        roll = p.sway_roll_rad * self.amplitude * np.sin(2 * np.pi * (self.phase + p.sway_lead))
-        R_level_torso = _rot_x(roll) @ _rot_y(p.trunk_pitch_rad)
+        com_y = self.amplitude * self._lateral_com_m()
+        lean = -np.arcsin(np.clip(p.sway_gain * com_y / self._com_height_m, -0.5, 0.5))
+        R_level_torso = _rot_x(lean) @ _rot_y(p.trunk_pitch_rad)
         targets = {}
         swing_start = {"l": 0.0, "r": 0.5}
         for s, sign in SIDES.items():
             step, lift = self._foot((self.phase - swing_start[s]) % 1.0)
+            # The leg hangs from its hip in the leaning torso's sagittal plane down to the ground.
+            hip_y, hip_z = sign * p.hip_spacing_m / 2 * np.cos(lean), sign * p.hip_spacing_m / 2 * np.sin(lean)
+            leg = (p.height_m + hip_z) / np.cos(lean)
             yaw = step * self.turn_rad / 2.0
-            neutral = np.array([p.foot_x_m, sign * p.foot_y_m, -p.height_m])
+            neutral = np.array([p.foot_x_m, hip_y + leg * np.sin(lean), -p.height_m])
             position = _rot_z(yaw) @ neutral + np.array([step * self.step_length_m / 2.0, 0.0, 0.0])
             position[2] += lift * p.lift_m * self.amplitude
             targets[f"{s}_sole"] = (self.hip_centre_m + R_level_torso.T @ position, R_level_torso.T @ _rot_z(yaw))
@@ -141,13 +176,20 @@ class Gait:
     def _solve(self, q: np.ndarray) -> np.ndarray:
         return self.kinematics.solve_ik(q, self._targets(), self._leg_joints, max_iterations=4, tolerance=1e-5)
 
-    def tick(self, dt: float) -> np.ndarray:
-        """Advance the gait by ``dt`` seconds; joint targets in :func:`humanoid.urdf.joint_names` order."""
+    def tick(self, dt: float, gyro_rad_s=None) -> np.ndarray:
+        """Advance the gait by ``dt`` seconds; joint targets in :func:`humanoid.urdf.joint_names` order.
+
+        ``gyro_rad_s`` (the IMU's torso rates) adds the damping offsets; without it the walk is open loop.
+        """
         self._update_command(dt)
         if self.amplitude > 0.0:
             self.phase = (self.phase + dt / (2.0 * self.params.step_period_s)) % 1.0
         self._q = self._solve(self._q)
-        return self.joint_targets()
+        targets = self.joint_targets()
+        if gyro_rad_s is not None:
+            targets[self._roll_joints] += self.params.gyro_roll_gain * gyro_rad_s[0]
+            targets[self._pitch_joints] += self.params.gyro_pitch_gain * gyro_rad_s[1]
+        return targets
 
     def joint_targets(self) -> np.ndarray:
         """The latest joint targets, in :func:`humanoid.urdf.joint_names` order."""
@@ -159,19 +201,21 @@ class Gait:
         return self.params.trunk_pitch_rad
 
 
-def _rot_x(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-
-
 def _rot_y(a: float) -> np.ndarray:
     c, s = np.cos(a), np.sin(a)
     return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
 
 
+
+def _rot_x(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
 def _rot_z(a: float) -> np.ndarray:
     c, s = np.cos(a), np.sin(a)
     return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
 
 
 __all__ = ["Gait", "GaitParams"]

@@ -39,17 +39,17 @@ KRS_788HV = ServoSpec("KRS-788HV", 10.0 * KG_CM_TO_NM, (math.pi / 3) / 0.14, 0.0
 
 @dataclass(frozen=True)
 class BodyParams:
-    """Dimensions and masses of the modified KHR-3HV (hip-yaw legs, pan/tilt stereo head)."""
+    """Dimensions and masses of the modified KHR-3HV (hip-yaw legs without hip roll, pan/tilt head)."""
 
     torso_size_m: tuple[float, float, float] = (0.075, 0.115, 0.11)
     torso_mass_kg: float = 0.50
     """Frame, RCB-4 board and battery; the servos are counted in their links."""
     hip_spacing_y_m: float = 0.054
     """Distance between the two hip-yaw axes."""
-    hip_yaw_z_m: float = -0.06
+    hip_z_m: float = -0.06
     """Hip-yaw joints below the torso origin (the torso box centre)."""
     hip_yaw_to_pitch_m: float = 0.025
-    """From the hip-yaw joint down to the (coincident) hip-roll and hip-pitch axes."""
+    """From the hip-yaw joint down to the hip-pitch axis."""
     thigh_length_m: float = 0.075
     shin_length_m: float = 0.075
     ankle_height_m: float = 0.03

@@ -102,7 +102,7 @@ class Robot:
         self.link = SerialLink(n_servos=len(joints))
         self.imu = Imu(dt_s=PHYSICS_DT, noise=servo_noise, rng=rng)
         self.kinematics = Kinematics(self.urdf_path)
-        hip_centre = (0.0, 0.0, params.hip_yaw_z_m - params.hip_yaw_to_pitch_m)
+        hip_centre = (0.0, 0.0, params.hip_z_m - params.hip_yaw_to_pitch_m)
         self.gait = Gait(self.kinematics, hip_centre, gait_params)
         self._gait_steps = max(1, round(max(GAIT_PERIOD_S, self.link.frame_period_s) / PHYSICS_DT))
         self.reset_pose(0.0, 0.0, 0.0)
@@ -133,7 +133,7 @@ class Robot:
     def step(self) -> None:
         """One physics step of the robot side; the caller then runs ``p.stepSimulation``."""
         if self._step_count % self._gait_steps == 0:
-            targets = self.gait.tick(self._gait_steps * PHYSICS_DT)
+            targets = self.gait.tick(self._gait_steps * PHYSICS_DT, self.imu.gyro_rad_s)
             arrival = self._step_count + max(1, round(self.link.latency_s / PHYSICS_DT))
             self._in_flight.append((arrival, targets))
         while self._in_flight and self._in_flight[0][0] <= self._step_count:

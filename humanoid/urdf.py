@@ -19,7 +19,7 @@ from pathlib import Path
 
 from humanoid.params import KHR3HV, BodyParams, check
 
-LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch")
+LEG_JOINTS = ("hip_yaw", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 ARM_JOINTS = ("shoulder_pitch", "shoulder_roll", "elbow")
 NECK_JOINTS = ("neck_pan", "neck_tilt")
 SIDES = {"l": 1.0, "r": -1.0}
@@ -87,20 +87,20 @@ def urdf_xml(params: BodyParams = KHR3HV) -> str:
     torso_mass = p.torso_mass_kg + 4 * limb.mass_kg + neck.mass_kg
     parts = [f'<?xml version="1.0"?>\n<robot name="khr3hv">\n', _box_link("torso", torso_mass, p.torso_size_m)]
     for s, sign in SIDES.items():
-        hip = (0.0, sign * p.hip_spacing_y_m / 2, p.hip_yaw_z_m)
+        hip = (0.0, sign * p.hip_spacing_y_m / 2, p.hip_z_m)
         thigh_box = (0.03, 0.036, p.thigh_length_m)
         shin_box = (0.03, 0.036, p.shin_length_m)
-        fx, fy, fz = p.foot_size_m
+        fz = p.foot_size_m[2]
         parts += [
             _joint(f"{s}_hip_yaw", "torso", f"{s}_hip_yaw_link", hip, Z, limb_limit),
             _box_link(f"{s}_hip_yaw_link", limb.mass_kg, servo_box, (0, 0, -p.hip_yaw_to_pitch_m / 2)),
-            _joint(f"{s}_hip_roll", f"{s}_hip_yaw_link", f"{s}_hip_roll_link", (0, 0, -p.hip_yaw_to_pitch_m), X, limb_limit),
-            _box_link(f"{s}_hip_roll_link", limb.mass_kg, servo_box),
-            _joint(f"{s}_hip_pitch", f"{s}_hip_roll_link", f"{s}_thigh", (0, 0, 0), Y, limb_limit),
+            _joint(f"{s}_hip_pitch", f"{s}_hip_yaw_link", f"{s}_thigh", (0, 0, -p.hip_yaw_to_pitch_m), Y, limb_limit),
             _box_link(f"{s}_thigh", limb.mass_kg + p.leg_bracket_mass_kg, thigh_box, (0, 0, -p.thigh_length_m / 2)),
             _joint(f"{s}_knee", f"{s}_thigh", f"{s}_shin", (0, 0, -p.thigh_length_m), Y, knee_limit),
             _box_link(f"{s}_shin", limb.mass_kg + p.leg_bracket_mass_kg, shin_box, (0, 0, -p.shin_length_m / 2)),
-            _joint(f"{s}_ankle_pitch", f"{s}_shin", f"{s}_foot", (0, 0, -p.shin_length_m), Y, limb_limit),
+            _joint(f"{s}_ankle_pitch", f"{s}_shin", f"{s}_ankle_link", (0, 0, -p.shin_length_m), Y, limb_limit),
+            _box_link(f"{s}_ankle_link", limb.mass_kg, servo_box),
+            _joint(f"{s}_ankle_roll", f"{s}_ankle_link", f"{s}_foot", (0, 0, 0), X, limb_limit),
             _box_link(f"{s}_foot", p.foot_plate_mass_kg, p.foot_size_m,
                       (p.foot_forward_offset_m, 0, -p.ankle_height_m + fz / 2)),
             _joint(f"{s}_sole_joint", f"{s}_foot", f"{s}_sole", (0, 0, -p.ankle_height_m)),
