@@ -13,6 +13,7 @@ import json
 from typing import Any, Mapping
 
 from hfa.automaton import FLAGS, START
+from hfa.behaviors.atomic import ATOMIC
 from hfa.errors import Error
 from hfa.features import Feature
 from hfa.learners.examples import Example
@@ -104,6 +105,8 @@ def check_begin(begin: Any, where: str) -> dict[str, Any]:
             raise ValueError(f"{where}.states.{s}: the name is reserved")
         if not isinstance(ref, Mapping) or len(ref) != 1 or next(iter(ref)) not in ("atomic", "automaton") or not isinstance(next(iter(ref.values())), str):
             raise ValueError(f'{where}.states.{s}: must be {{"atomic": NAME}} or {{"automaton": NAME}}, got {ref!r}')
+        if "atomic" in ref and ref["atomic"] not in ATOMIC:
+            raise ValueError(f"{where}.states.{s}.atomic: unknown atomic behaviour {ref['atomic']!r}; known: {sorted(ATOMIC)}")
     if not isinstance(begin["features"], list):
         raise ValueError(f"{where}.features: must be a list of feature declarations")
     for i, raw in enumerate(begin["features"]):

@@ -105,13 +105,13 @@ class Panel:
             c.status.content = "No session yet: resume the earlier one or start a new one." + self._note()
             return
         snap = self.session.snapshot()
-        svg = diagram_svg(tuple(snap["states"]), snap["state"], self.session.automaton.examples, snap["distribution"], snap["mode"])
+        auto = self.session.automaton
+        svg = diagram_svg(tuple(snap["states"]), snap["state"], auto.examples, snap["distribution"] if auto.fitted else {}, snap["mode"])
         if svg != self._shown_svg:
             c.diagram.content, self._shown_svg = svg, svg
         run = "paused" if self.paused else f"{self.speed:g}× real time"
         c.status.content = (f"**{snap['name']}** · {snap['mode']} · state **{snap['state']}** · t = {snap['time_s']:.1f} s · "
                             f"episode {snap['episode']} · {snap['n_examples']} examples · {run}" + self._note())
-        c.mode.value = "test" if snap["mode"] == "testing" else "train"
 
     def _note(self) -> str:
         return f"\n\n{self.message}" if self.message else ""
@@ -178,6 +178,10 @@ class Panel:
 
     def _op_train(self) -> None:
         self._session().train()
+
+    def _op_toggle(self) -> None:
+        session = self._session()
+        session.train() if session.mode == "testing" else session.test()
 
     def _op_undo(self) -> None:
         removed = self._session().undo(1)

@@ -42,7 +42,8 @@ def diagram_svg(states: tuple[str, ...], current: str, examples: Iterable, distr
         states: Every state name (start first).
         current: The active state.
         examples: The automaton's examples (``state``, ``next_state`` attributes).
-        distribution: Leaf probabilities of the next state, for the decision in ``current``.
+        distribution: Leaf probabilities of the next state, for the decision in ``current``
+            (empty before the classifiers are fitted).
         mode: ``"training"`` or ``"testing"``, shown in the title.
     """
     examples = list(examples)
@@ -64,7 +65,8 @@ def diagram_svg(states: tuple[str, ...], current: str, examples: Iterable, distr
                      f'<text x="{x:.0f}" y="{y - 2:.0f}" font-size="10" text-anchor="middle">{escape(s)}</text>'
                      f'<text x="{x:.0f}" y="{y + 10:.0f}" font-size="9" text-anchor="middle" fill="{EDGE}">{per_state[s]} ex</text></g>')
     y = HEIGHT
-    parts.append(f'<text x="4" y="{y - 4}" font-size="10" fill="{EDGE}">P(next | {escape(current)}, features):</text>')
+    title = f"P(next | {escape(current)}, features):" if distribution else "no classifiers yet: switch to test to fit them"
+    parts.append(f'<text x="4" y="{y - 4}" font-size="10" fill="{EDGE}">{title}</text>')
     for s, prob in sorted(distribution.items(), key=lambda kv: -kv[1]):
         parts.append(f'<text x="4" y="{y + 11}" font-size="10">{escape(s)}</text>'
                      f'<rect x="70" y="{y + 2}" width="{200 * prob:.0f}" height="11" fill="{ACTIVE}"/>'

@@ -37,6 +37,7 @@ class Controls:
             self.drive = gui.add_folder("States", expand_by_default=True)
             self.mode = gui.add_button_group("Mode (T)", ["train", "test"])
             self.mode.on_click(lambda e: enqueue(e.target.value))
+            gui.add_command("Switch train/test", hotkey="T").on_trigger(lambda _: enqueue("toggle"))
             self._button("Undo last directive (U)", "undo", "U")
             self._button("That was wrong (W)", "wrong", "W", color="red")
             self.blame_md = gui.add_markdown("", visible=False)

@@ -72,6 +72,8 @@ class FeaturePlots:
         n = max(2, int(round(window_s / tick_s)))
         self.t_s: deque[float] = deque(maxlen=n)
         self.values = {f.name: deque(maxlen=n) for f in self.features}
+        self.latest: dict = {}
+        self.readout = gui.add_markdown("")
         self.plots = {}
         for f in self.features:
             title = f.name if f.kind != "categorical" else f"{f.name} ({', '.join(map(str, f.values))} = 0..{len(f.values) - 1})"
@@ -89,11 +91,15 @@ class FeaturePlots:
             for v in self.values.values():
                 v.clear()
         self.t_s.append(t_s)
+        self.latest = dict(vector)
         for f in self.features:
             value = vector[f.name]
             self.values[f.name].append(float(f.values.index(value)) if f.kind == "categorical" else float(value))
 
     def update(self) -> None:
+        """Show the latest values and redraw the charts."""
+        self.readout.content = " · ".join(
+            f"{k} = **{v:.0f}**" if isinstance(v, float) else f"{k} = **{v}**" for k, v in self.latest.items())
         if len(self.t_s) < 2:
             return
         t = np.asarray(self.t_s)

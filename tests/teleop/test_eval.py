@@ -1,0 +1,61 @@
+"""``hfa eval``: the JSON it prints, the files it writes, and bad input."""
+
+import csv
+import json
+
+import pytest
+
+from teleop.recording import record
+from teleop import demonstration
+from teleop.worlds import parse_starts
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    lib = tmp_path_factory.mktemp("eval") / "library.json"
+    record("ball-servo", world={"kind": "toy", "params": {}}, library=lib)
+    return lib
+
+
+def test_eval_json_has_success_rate_median_time_and_per_start(trained, tmp_path, capsys):
+    from hfa.cli import main
+
+    out = tmp_path / "out"
+    code = main(["eval", "ball_servo", "--library", str(trained), "--world", "toy", "--starts", "1,2,3", "--trials", "3",
+                 "--time-limit", "60", "--seed", "4", "--jobs", "1", "--out", str(out), "--json"])
+    assert code == 0
+    figures = json.loads(capsys.readouterr().out)
+    assert set(figures) >= {"success_rate", "median_time_s", "per_start", "wall_time_s", "files"}
+    assert list(figures["per_start"]) == ["1", "2", "3"]
+    for stats in figures["per_start"].values():
+        assert set(stats) >= {"n_trials", "n_reached", "success_rate", "median_time_s", "n_fell", "median_final_distance_m"}
+        assert stats["n_trials"] == 3
+    assert 0 <= figures["success_rate"] <= 1 and (figures["median_time_s"] is None or 0 < figures["median_time_s"] <= 60)
+    rows = list(csv.DictReader(open(out / "trials.csv")))
+    assert len(rows) == 9 and set(rows[0]) == {"start", "trial", "seed", "reached", "time_s", "fell", "final_distance_m"}
+    assert [r["seed"] for r in rows[:3]] == ["4", "5", "6"]
+    assert json.loads((out / "trials.json").read_text())["trials"][0]["start"] == "1"
+    assert (out / "time_to_reach.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_eval_takes_the_world_from_a_demonstration_and_poses_as_numbers(trained, tmp_path, capsys):
+    from hfa.cli import main
+
+    demo = tmp_path / "demo.json"
+    demonstration.write(demo, record("ball-servo", world={"kind": "toy", "params": {"tick_s": 0.2}}, library=tmp_path / "l.json"))
+    assert main(["eval", "ball_servo", "--library", str(trained), "--demo", str(demo), "--starts=-1.4,0,-0.35;", "--trials", "1",
+                 "--jobs", "1", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out)
+    assert figures["world"] == {"kind": "toy", "params": {"tick_s": 0.2}}
+    assert list(figures["per_start"]) == ["-1.4,0,-0.35"]
+
+
+def test_bad_starts_and_names_fail_with_one_line(trained, capsys):
+    from hfa.cli import main
+
+    assert main(["eval", "ball_servo", "--library", str(trained), "--world", "toy", "--starts", "4"]) == 1
+    assert "pose number must be one of [1, 2, 3], got 4" in capsys.readouterr().err
+    assert main(["eval", "nothing", "--library", str(trained), "--world", "toy"]) == 1
+    assert "no automaton named 'nothing'" in capsys.readouterr().err
+    assert parse_starts("1,3") == [1, 3]
+    assert parse_starts("0.5,1,0;1,1,0") == [[0.5, 1.0, 0.0], [1.0, 1.0, 0.0]]
