@@ -16,6 +16,8 @@ an integer, so matching every classifier against every message is one NumPy expr
 
 from __future__ import annotations
 
+from bisect import bisect_right
+from itertools import accumulate
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -34,26 +36,29 @@ class MatchSet:
 
     Attributes:
         message_list: The message list that was matched.
-        hits: Boolean array ``(2, n_classifiers, len(message_list))``: condition c of classifier i
-            matches message j.
-        classifiers: Indices of the matched classifiers (a classifier appears once; copies of a
-            rule are separate classifiers, so MS is a multiset of rules).
+        hits: Boolean array ``(len(message_list), 2 * n_classifiers)``: message j matches
+            condition c of classifier i at column ``c * n_classifiers + i``.
         effector: MS-eff, the matched classifiers whose action is a motor message.
         internal: MS-int, the matched classifiers whose action is an internal message.
     """
 
-    __slots__ = ("message_list", "hits", "classifiers", "effector", "internal")
+    __slots__ = ("message_list", "hits", "effector", "internal")
 
-    def __init__(self, message_list: MessageList, hits: np.ndarray, classifiers: np.ndarray,
-                 effector: np.ndarray, internal: np.ndarray) -> None:
+    def __init__(self, message_list: MessageList, hits: np.ndarray, effector: np.ndarray,
+                 internal: np.ndarray) -> None:
         self.message_list = message_list
         self.hits = hits
-        self.classifiers = classifiers
         self.effector = effector
         self.internal = internal
 
+    @property
+    def classifiers(self) -> np.ndarray:
+        """Indices of every matched classifier (copies of a rule are separate classifiers, so MS
+        is a multiset of rules)."""
+        return np.sort(np.concatenate((self.effector, self.internal)))
+
     def __len__(self) -> int:
-        return len(self.classifiers)
+        return len(self.effector) + len(self.internal)
 
 
 class ClassifierSystem(BaseEstimator):
@@ -101,7 +106,8 @@ class ClassifierSystem(BaseEstimator):
         hash_probability: p_#, chance that a symbol of a random or covering condition is ``#``
             ("a random number of #s", L95; proposed 0.33).
         effector_fraction: Chance that a random classifier (initial population, cover detector) is
-            an effector classifier rather than an internal one (proposed 0.5).
+            an effector classifier rather than an internal one. Not in the book; 0.9 (tuned on
+            Chase: 0.5 lets never-punished internal classifiers crowd out the effectors).
         cover_effector_probability: P_ce, chance per cycle of covering an action no active
             classifier can produce (0.1, L95).
         mutespec_threshold: r, a classifier oscillates when the variance of its rewards is at least
@@ -117,7 +123,7 @@ class ClassifierSystem(BaseEstimator):
         value_: ``(2, n_classifiers)`` int64, the condition bits where the mask is 1.
         action_: ``(n_classifiers,)`` int64, the action messages.
         strength_: ``(n_classifiers,)`` float64, Str(C).
-        message_list_: The message list the next :meth:`act` will extend and match.
+        message_list_: The message list matched by the last :meth:`act`.
         match_set_: The match set of the last :meth:`act`.
         n_cycles_: Cycles completed. ``ga_cycles_``: the cycles at which the GA ran.
         n_covered_: Classifiers created by the cover detector and cover effector.
@@ -159,7 +165,7 @@ class ClassifierSystem(BaseEstimator):
                  bid_specificity_exponent: float = 0.0, life_tax: float = 0.005, share_reinforcement: bool = True,
                  ga_trigger: str = "energy", ga_period: int = 500, energy_window: int = 50,
                  ga_max_period: int | None = None, ga_n_replaced: int = 30, crossover_probability: float = 1.0,
-                 mutation_probability: float = 0.01, hash_probability: float = 0.33, effector_fraction: float = 0.5,
+                 mutation_probability: float = 0.01, hash_probability: float = 0.33, effector_fraction: float = 0.9,
                  cover_effector_probability: float = 0.1, mutespec_threshold: float | None = 1.25,
                  mutespec_min_samples: int = 10, inhibition_threshold: float | None = 0.3,
                  random_state: int | np.random.Generator | None = None) -> None:
@@ -210,6 +216,7 @@ class ClassifierSystem(BaseEstimator):
         self._validate()
         k, n = self.message_length, self.n_classifiers
         self.rng_ = np.random.default_rng(self.random_state)
+        self._uniforms: list[float] = []
         self._full = (1 << k) - 1
         self._payload_shift = k - self.tag_length
         self._effector_shift = k - self.tag_length - self.effector_length
@@ -225,24 +232,25 @@ class ClassifierSystem(BaseEstimator):
             care = np.array([[p[0][0] for p in parsed], [p[1][0] for p in parsed]], dtype=np.int64)
             value = np.array([[p[0][1] for p in parsed], [p[1][1] for p in parsed]], dtype=np.int64)
             action = np.array([p[2] for p in parsed], dtype=np.int64)
-        self.care_ = care
-        self.value_ = value
+        self._care = care.reshape(-1).copy()  # flat: condition c of classifier i at c * n + i
+        self._value = value.reshape(-1).copy()
+        self.care_ = self._care.reshape(2, n)
+        self.value_ = self._value.reshape(2, n)
         self.action_ = action
         self.strength_ = np.full(n, float(self.initial_strength))
-        self._care3 = self.care_[:, :, None]
-        self._value3 = self.value_[:, :, None]
         self._is_effector = np.zeros(n, dtype=bool)
+        self._is_internal = np.zeros(n, dtype=bool)
         self._effector_code = np.zeros(n, dtype=np.int64)
         self._bid_factor = np.full(n, float(self.bid_coefficient))
         self._has_hash = np.zeros(n, dtype=bool)
-        self._reward_count = np.zeros(n, dtype=np.int64)
-        self._reward_mean = np.zeros(n)
-        self._reward_m2 = np.zeros(n)
+        self._reward_stats = np.zeros((n, 3))  # per classifier: rewards received, their sum, sum of squares
+        self._n_varied = 0  # classifiers with two or more rewards
         self._reward_var = np.zeros(n)
         self._mutespec_var = np.zeros(n)
-        self._n_var = 0
         self._refresh(np.arange(n))
-        self.message_list_ = MessageList(_EMPTY, _EMPTY, [], 0)
+        self._posted: tuple[np.ndarray, list[list[int]], int] = (_EMPTY, [], 0)  # MLI and MLEFF for the next cycle
+        self._strength_sum: float | None = None  # sum of strengths, cached while no strength changes
+        self.message_list_: MessageList | None = None
         self.match_set_: MatchSet | None = None
         self._pending: tuple | None = None
         self._energy: list[float] = []
@@ -285,21 +293,42 @@ class ClassifierSystem(BaseEstimator):
 
     def _refresh(self, rows: np.ndarray) -> None:
         """Recompute the per-classifier caches of ``rows`` and clear their reward statistics."""
+        if rows.size <= 2:  # covers and mutespec: scalar updates beat NumPy's per-call overhead
+            self._refresh_few(rows.tolist())
+            return
         action = self.action_[rows]
         tag = (action >> self._payload_shift) & ((1 << self.tag_length) - 1)
         self._is_effector[rows] = tag == self.effector_tag
+        self._is_internal[rows] = tag != self.effector_tag
         self._effector_code[rows] = (action >> self._effector_shift) & ((1 << self.effector_length) - 1)
         care = self.care_[:, rows]
         self._has_hash[rows] = (care[0] & care[1]) != self._full
         if self.bid_specificity_exponent:
             specificity = (np.bitwise_count(care[0]) + np.bitwise_count(care[1])) / (2 * self.message_length)
             self._bid_factor[rows] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
-        self._n_var -= int(np.count_nonzero(self._reward_count[rows] >= 2))
-        self._reward_count[rows] = 0
-        self._reward_mean[rows] = 0.0
-        self._reward_m2[rows] = 0.0
+        self._n_varied -= np.count_nonzero(self._reward_stats[rows, 0] >= 2.0)
+        self._reward_stats[rows] = 0.0
         self._reward_var[rows] = 0.0
         self._mutespec_var[rows] = 0.0
+
+    def _refresh_few(self, rows: list[int]) -> None:
+        tag_mask, code_mask, n = (1 << self.tag_length) - 1, (1 << self.effector_length) - 1, self.n_classifiers
+        for r in rows:
+            action = int(self.action_[r])
+            effector = (action >> self._payload_shift) & tag_mask == self.effector_tag
+            self._is_effector[r] = effector
+            self._is_internal[r] = not effector
+            self._effector_code[r] = (action >> self._effector_shift) & code_mask
+            care = int(self._care[r]), int(self._care[r + n])
+            self._has_hash[r] = care[0] & care[1] != self._full
+            if self.bid_specificity_exponent:
+                specificity = (care[0].bit_count() + care[1].bit_count()) / (2 * self.message_length)
+                self._bid_factor[r] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
+            if self._reward_stats[r, 0] >= 2.0:
+                self._n_varied -= 1
+            self._reward_stats[r] = 0.0
+            self._reward_var[r] = 0.0
+            self._mutespec_var[r] = 0.0
 
     def _write(self, rows: np.ndarray, care: np.ndarray, value: np.ndarray, action: np.ndarray,
                strength: np.ndarray | float) -> None:
@@ -309,8 +338,9 @@ class ClassifierSystem(BaseEstimator):
         self.action_[rows] = action
         self.strength_[rows] = strength
         self._refresh(rows)
+        self._strength_sum = None
         gone = set(rows.tolist())
-        posters = self.message_list_.posters
+        posters = self._posted[1]
         if any(gone.intersection(p) for p in posters):  # a replaced classifier can no longer be paid
             posters[:] = [[i for i in p if i not in gone] for p in posters]
 
@@ -335,8 +365,8 @@ class ClassifierSystem(BaseEstimator):
         if self._pending is not None:
             raise MessageError(f"{type(self).__name__}.act: the previous cycle was not closed by learn()")
         environment = self._environment_messages(messages)
-        posted = self.message_list_
-        message_list = MessageList(environment, posted.posted, posted.posters, posted.n_internal)
+        posted, posters, n_internal = self._posted
+        message_list = MessageList(environment, posted, posters, n_internal)
         active = self.inhibition()
         match_set = self.match(message_list, active)
         if not self._matched_by_environment(match_set, active):
@@ -349,6 +379,10 @@ class ClassifierSystem(BaseEstimator):
         return action
 
     def _environment_messages(self, messages: int | Sequence[int] | np.ndarray) -> np.ndarray:
+        if type(messages) is int:
+            if not 0 <= messages <= self._full:
+                raise MessageError(f"act: message {messages} must be a {self.message_length}-bit integer")
+            return np.array([messages], dtype=np.int64)
         values = np.atleast_1d(np.asarray(messages))
         if values.ndim != 1 or values.size == 0 or values.dtype.kind not in "iu":
             raise MessageError(f"act: messages must be one or more integers, got {messages!r}")
@@ -364,8 +398,10 @@ class ClassifierSystem(BaseEstimator):
         """
         if self.inhibition_threshold is None:
             return None
-        strength = self.strength_
-        return strength >= self.inhibition_threshold * (strength.sum() / strength.size)
+        total = self._strength_sum
+        if total is None:
+            total = self._strength_sum = float(self.strength_.sum())
+        return self.strength_ >= self.inhibition_threshold * total / self.n_classifiers
 
     def match(self, message_list: MessageList, active: np.ndarray | None = None) -> MatchSet:
         """Match every (active) classifier against every message in one vectorised expression.
@@ -373,31 +409,52 @@ class ClassifierSystem(BaseEstimator):
         A condition matches a message iff ``message & care == value``; a classifier is in the
         match set iff each of its two conditions matches at least one message (L80, L351).
         """
-        hits = (message_list.values & self._care3) == self._value3
-        matched = hits.any(axis=2).all(axis=0)
+        values = message_list.values
+        hits = (values[:, None] & self._care) == self._value
+        either = hits.any(axis=0) if len(values) > 1 else hits[0]
+        n = self.n_classifiers
+        matched = either[:n] & either[n:]
         if active is not None:
             matched &= active
-        classifiers = np.flatnonzero(matched)
-        is_effector = self._is_effector[classifiers]
-        return MatchSet(message_list, hits, classifiers, classifiers[is_effector], classifiers[~is_effector])
+        return MatchSet(message_list, hits, (matched & self._is_effector).nonzero()[0],
+                        (matched & self._is_internal).nonzero()[0])
 
     def _matched_by_environment(self, match_set: MatchSet, active: np.ndarray | None) -> bool:
         """Whether some active classifier has both conditions matched by MLENV messages alone."""
         n_environment = len(match_set.message_list.environment)
         if n_environment == len(match_set.message_list):
             return len(match_set) > 0
-        by_environment = match_set.hits[:, :, :n_environment].any(axis=2).all(axis=0)
-        if active is not None:
-            by_environment &= active
-        return bool(by_environment.any())
+        hits = match_set.hits
+        either = hits[:n_environment].any(axis=0) if n_environment > 1 else hits[0]
+        n = self.n_classifiers
+        by_environment = either[:n] & either[n:]
+        return bool(by_environment.any() if active is None else by_environment @ active)
 
     def _bids(self, classifiers: np.ndarray) -> np.ndarray:
         """bid(C) = c_bid * spec(C)^beta * max(Str(C), 0) (§2.6.2, proposed)."""
-        return self._bid_factor[classifiers] * np.maximum(self.strength_[classifiers], 0.0)
+        positive = np.maximum(self.strength_.take(classifiers), 0.0)
+        if self.bid_specificity_exponent:
+            return self._bid_factor.take(classifiers) * positive
+        return self.bid_coefficient * positive
 
-    def _roulette(self, weights: np.ndarray) -> int:
-        cumulative = np.cumsum(np.maximum(weights, _WEIGHT_FLOOR))
-        return int(np.searchsorted(cumulative, self.rng_.random() * cumulative[-1], side="right"))
+    def _uniform(self) -> float:
+        """A uniform draw in [0, 1) from ``rng_``, buffered because one Generator call costs ~1 us."""
+        if not self._uniforms:
+            self._uniforms = self.rng_.random(1024).tolist()
+        return self._uniforms.pop()
+
+    def _roulette(self, classifiers: np.ndarray) -> int:
+        """Position in ``classifiers`` drawn with probability proportional to max(bid, floor).
+
+        Only the ratios of bids matter, so the weights are strengths (times spec^beta) floored at
+        floor / c_bid. The running sum and the search are C-level (itertools, bisect), which beats
+        NumPy's per-call overhead on match-set-sized arrays.
+        """
+        weights = self.strength_.take(classifiers)
+        if self.bid_specificity_exponent:
+            weights = weights * self._bid_factor.take(classifiers) / self.bid_coefficient
+        cumulative = list(accumulate(np.maximum(weights, _WEIGHT_FLOOR / self.bid_coefficient).tolist()))
+        return bisect_right(cumulative, self._uniform() * cumulative[-1])
 
     def resolve_conflict(self, match_set: MatchSet) -> tuple[int | None, np.ndarray]:
         """Conflict resolution (L81): choose the action by a bid-proportional roulette over MS-eff.
@@ -411,10 +468,10 @@ class ClassifierSystem(BaseEstimator):
         effector = match_set.effector
         if effector.size == 0:
             return None, _EMPTY
-        codes = self._effector_code[effector]
+        codes = self._effector_code.take(effector)
         if effector.size == 1:
             return int(codes[0]), effector
-        action = codes[self._roulette(self._bids(effector))]
+        action = codes[self._roulette(effector)]
         return int(action), effector[codes == action]
 
     def auction(self, match_set: MatchSet) -> np.ndarray:
@@ -426,9 +483,9 @@ class ClassifierSystem(BaseEstimator):
         capacity = self.message_list_length
         if internal.size <= capacity:
             return internal
-        bids = np.maximum(self._bids(internal), _WEIGHT_FLOOR)
         if capacity == 1:
-            return internal[[self._roulette(bids)]]
+            return internal[[self._roulette(internal)]]
+        bids = np.maximum(self._bids(internal), _WEIGHT_FLOOR)
         keys = np.log(self.rng_.random(internal.size)) / bids  # Efraimidis-Spirakis weighted sampling
         return internal[np.argpartition(-keys, capacity - 1)[:capacity]]
 
@@ -453,7 +510,8 @@ class ClassifierSystem(BaseEstimator):
             self.bucket_brigade(match_set, np.concatenate((effector_winners, internal_winners)))
             self.reinforce(reinforcement, effector_winners)
             self.tax()
-        self.message_list_ = self._post(internal_winners, effector_winners)
+        self._posted = self._post(internal_winners, effector_winners)
+        self._strength_sum = None
         self.n_cycles_ += 1
         if reinforcement is not None:
             self._discover_rules()
@@ -485,18 +543,24 @@ class ClassifierSystem(BaseEstimator):
         """
         if winners.size == 0:
             return
+        strength = self.strength_
         bids = self._bids(winners)
-        self.strength_[winners] -= bids
+        strength[winners] -= bids
         message_list = match_set.message_list
         n_environment = len(message_list.environment)
         if len(message_list) == n_environment:
             return
-        supplied = match_set.hits[:, winners, n_environment:].any(axis=0)
-        n_matching = match_set.hits[:, winners, :].any(axis=0).sum(axis=1)
-        payments = (bids / n_matching) @ supplied
-        for posters, payment in zip(message_list.posters, payments.tolist()):
-            if payment and posters:
-                self.strength_[posters] += payment / len(posters)
+        # matching[j, w]: message j matches a condition of winner w (take: 2-D fancy indexing is slow)
+        both = match_set.hits.take(np.concatenate((winners, winners + self.n_classifiers)), axis=1)
+        matching = both[:, : winners.size] | both[:, winners.size :]
+        share = bids / matching.sum(axis=0)
+        for j, posters in enumerate(message_list.posters, start=n_environment):
+            if posters:
+                payment = sum(share[matching[j]].tolist())
+                if len(posters) == 1:
+                    strength[posters[0]] += payment
+                else:
+                    strength[posters] += payment / len(posters)
 
     def reinforce(self, reinforcement: float, classifiers: np.ndarray) -> None:
         """Give the trainer's reinforcement to the classifiers whose messages selected the action.
@@ -509,26 +573,21 @@ class ClassifierSystem(BaseEstimator):
         self.strength_[classifiers] += reward
         if self.mutespec_threshold is None:
             return
-        count = self._reward_count[classifiers] + 1
-        mean = self._reward_mean[classifiers]
-        delta = reward - mean
-        mean = mean + delta / count
-        m2 = self._reward_m2[classifiers] + delta * (reward - mean)
-        self._reward_count[classifiers] = count
-        self._reward_mean[classifiers] = mean
-        self._reward_m2[classifiers] = m2
-        variance = m2 / count
-        self._n_var += int(np.count_nonzero(count == 2))
+        stats = self._reward_stats[classifiers] + (1.0, reward, reward * reward)
+        self._reward_stats[classifiers] = stats
+        count, total, squares = stats.T
+        self._n_varied += np.count_nonzero(count == 2.0)
+        mean = total / count
+        variance = squares / count - mean * mean  # rounding may leave -1e-15 for constant rewards
         self._reward_var[classifiers] = variance
-        eligible = (count >= self.mutespec_min_samples) & self._has_hash[classifiers]
-        self._mutespec_var[classifiers] = np.where(eligible, variance, 0.0)
+        self._mutespec_var[classifiers] = variance * ((count >= self.mutespec_min_samples) & self._has_hash.take(classifiers))
 
     def tax(self) -> None:
         """Life tax (L86): every classifier loses ``life_tax`` of its strength each cycle."""
         if self.life_tax:
             self.strength_ *= 1.0 - self.life_tax
 
-    def _post(self, internal_winners: np.ndarray, effector_winners: np.ndarray) -> MessageList:
+    def _post(self, internal_winners: np.ndarray, effector_winners: np.ndarray) -> tuple[np.ndarray, list[list[int]], int]:
         """The next cycle's MLI and MLEFF, each message kept once with the list of its posters."""
         values: list[int] = []
         posters: list[list[int]] = []
@@ -536,7 +595,8 @@ class ClassifierSystem(BaseEstimator):
         for winners in (internal_winners, effector_winners):
             if winners.size:
                 messages = self.action_[winners]
-                if winners.size == 1 or (messages == messages[0]).all():
+                same = winners.size == 1 or (winners is effector_winners and self._effector_shift == 0)
+                if same or (messages == messages[0]).all():
                     values.append(int(messages[0]))
                     posters.append(winners.tolist())
                 else:
@@ -545,8 +605,7 @@ class ClassifierSystem(BaseEstimator):
                     posters.extend(winners[which == j].tolist() for j in range(distinct.size))
             if winners is internal_winners:
                 n_internal = len(values)
-        posted = np.array(values, dtype=np.int64) if values else _EMPTY
-        return MessageList(_EMPTY, posted, posters, n_internal)
+        return (np.array(values, dtype=np.int64) if values else _EMPTY), posters, n_internal
 
     # ------------------------------------------------------------------ rule discovery
 
@@ -569,7 +628,10 @@ class ClassifierSystem(BaseEstimator):
         (k = ``energy_window``); the window restarts after every GA call.
         """
         energy = self._energy
-        energy.append(float(self.strength_.sum()))
+        total = self._strength_sum
+        if total is None:
+            total = self._strength_sum = float(self.strength_.sum())
+        energy.append(total)
         k = self.energy_window
         if len(energy) > 2 * k:
             del energy[0]
@@ -644,13 +706,14 @@ class ClassifierSystem(BaseEstimator):
         messages = environment[self.rng_.integers(0, environment.size, size=2)]
         care = self._random_masks(2, 1.0 - self.hash_probability)
         strength = self.strength_.copy()
-        strength[match_set.classifiers] = np.inf
+        strength[match_set.effector] = np.inf
+        strength[match_set.internal] = np.inf
         row = np.array([int(np.argmin(strength))])
         self._write(row, care[:, None], (messages & care)[:, None], self._random_actions(1), self.strength_.mean())
         self.n_covered_ += 1
         r = int(row[0])
-        match_set.hits[:, r, :] = (match_set.message_list.values & self.care_[:, r, None]) == self.value_[:, r, None]
-        match_set.classifiers = np.append(match_set.classifiers, r)
+        columns = [r, r + self.n_classifiers]
+        match_set.hits[:, columns] = (match_set.message_list.values[:, None] & self._care[columns]) == self._value[columns]
         if self._is_effector[r]:
             match_set.effector = np.append(match_set.effector, r)
         else:
@@ -665,7 +728,7 @@ class ClassifierSystem(BaseEstimator):
         Returns:
             The index of the new classifier, or None.
         """
-        if self.rng_.random() >= self.cover_effector_probability:
+        if self._uniform() >= self.cover_effector_probability:
             return None
         producers = self._is_effector
         active = self.inhibition()
@@ -696,11 +759,13 @@ class ClassifierSystem(BaseEstimator):
         Returns:
             The parent's index, or None when no classifier oscillates.
         """
-        if self.mutespec_threshold is None or self._n_var == 0:
+        if self.mutespec_threshold is None:
             return None
         parent = int(np.argmax(self._mutespec_var))
         variance = self._mutespec_var[parent]
-        if variance <= 0.0 or variance < self.mutespec_threshold * self._reward_var.sum() / self._n_var:
+        if variance <= 0.0:
+            return None
+        if variance < self.mutespec_threshold * self._reward_var.sum() / self._n_varied:
             return None
         care = self.care_[:, parent].copy()
         hashes = [(c, b) for c in (0, 1) for b in range(self.message_length) if not (int(care[c]) >> b) & 1]

@@ -1,0 +1,180 @@
+"""Learning and test sessions: an architecture in a world, shaped by a policy under a trainer.
+
+Per cycle (L219): the world's sensor bits go to the modules, the architecture's command is
+executed, the trainer judges the move from the geometry, and the reinforcement goes to the modules
+the phase lets learn. Performance is the book's P = correct responses / responses (L217-L219),
+globally and per behaviour (counted over the cycles whose goal was that behaviour).
+
+Credit under global reinforcement goes to the modules on the executed chain (the switches that
+chose and the basic module whose command ran); modules off the chain perform without learning
+that cycle (notes C.2 #16). Under modular reinforcement a basic module is rewarded when its
+upward bit says whether its behaviour's releaser is present ("whether the sending ICS wants to
+do something", L204) and, if present, its move is correct for its behaviour; a switch is rewarded
+when it selects the module under which the highest-priority active behaviour of its subtree lies.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+
+from shaping.architectures import Architecture, Decision
+from shaping.policies import Phase
+from shaping.trainers import ReinforcementProgram
+from shaping.worlds import AutonoMouseWorld, Move
+
+
+@dataclass
+class Tally:
+    """Correct and total moves, globally and per goal behaviour."""
+
+    correct: int = 0
+    total: int = 0
+    by_goal: dict[str, list[int]] = field(default_factory=dict)
+
+    def add(self, goal: str, correct: bool) -> None:
+        self.correct += correct
+        self.total += 1
+        counts = self.by_goal.setdefault(goal, [0, 0])
+        counts[0] += correct
+        counts[1] += 1
+
+    def performance(self) -> dict[str, float | None]:
+        """P globally (``"global"``) and per goal behaviour."""
+        out: dict[str, float | None] = {"global": self.correct / self.total if self.total else None}
+        out.update({g: c / t for g, (c, t) in sorted(self.by_goal.items())})
+        return out
+
+
+def _wanted_bits(active: bool, upward: int) -> int:
+    return (1 << upward) - 1 if active else 0
+
+
+class Session:
+    """One run: an architecture, a trainer and a world (plus fresh copies for modules trained alone).
+
+    Args:
+        make_world: Builds a world (called once, and once more per module trained alone).
+        program: The trainer.
+        architecture: The modules.
+        seed: Seeds every world reset of the run.
+    """
+
+    def __init__(self, make_world: Callable[[], AutonoMouseWorld], program: ReinforcementProgram,
+                 architecture: Architecture, *, seed: int) -> None:
+        self.make_world = make_world
+        self.program = program
+        self.architecture = architecture
+        self.seeds = np.random.SeedSequence(seed)
+        self.world = self._fresh_world()
+        self.curve: list[bool] = []
+        """Correctness of every learning cycle, in order (the trainer's verdict used in that phase)."""
+        self.phases: list[dict[str, Any]] = []
+
+    def _fresh_world(self) -> AutonoMouseWorld:
+        world = self.make_world()
+        world.reset(seed=int(self.seeds.spawn(1)[0].generate_state(1)[0]))
+        self.program.reset()
+        return world
+
+    # ------------------------------------------------------------------ reinforcement rules
+
+    def own_reinforcement(self, name: str, decision_or_action: Decision | int | None, move: Move) -> float | None:
+        """A module's modular reinforcement for this cycle (None: nothing to judge)."""
+        arch, program = self.architecture, self.program
+        if arch.is_switch(name):
+            decision = decision_or_action
+            before = move.before
+            under = set(arch.behaviours_under(name))
+            target = next((b for b in program.behaviours if b in under and program.active(b, before)), None)
+            if target is None:
+                return None
+            ok = target in arch.behaviours_under(decision.selected[name])
+            _, up = arch.split(name, decision.actions[name])
+            ok = ok and up == _wanted_bits(True, arch.output_bits(name)[1])
+            return program.reinforcement(ok)
+        action = decision_or_action.actions[name] if isinstance(decision_or_action, Decision) else decision_or_action
+        behaviour = arch.behaviour(name)
+        active = program.active(behaviour, move.before)
+        _, up = arch.split(name, action)
+        upward = arch.output_bits(name)[1]
+        if not active and not upward:
+            return None
+        ok = up == _wanted_bits(active, upward) and (not active or program.correct(behaviour, move))
+        return program.reinforcement(ok)
+
+    # ------------------------------------------------------------------ phases
+
+    def train(self, phases: tuple[Phase, ...]) -> "Session":
+        """Run a shaping policy; each phase's length and end reason go to ``self.phases``."""
+        for phase in phases:
+            if phase.drive == "alone":
+                for name in phase.learning:
+                    self._run_alone(phase, name)
+            else:
+                self._run_architecture(phase)
+        return self
+
+    def _finish(self, phase: Phase, label: str, cycles: int, steady: bool) -> None:
+        self.phases.append({"phase": label, "cycles": cycles, "steady": steady})
+        if phase.until_steady is not None:
+            phase.until_steady.reset()
+
+    def _run_alone(self, phase: Phase, name: str) -> None:
+        arch = self.architecture
+        world = self._fresh_world()
+        arch.frozen.discard(name)
+        steady, cycle = False, 0
+        for cycle in range(1, phase.cycles + 1):
+            action = arch.act_alone(name, world.sensors())
+            command, _ = arch.split(name, action)
+            move = world.execute(command)
+            reinforcement = self.own_reinforcement(name, action, move)
+            arch.learn({name: reinforcement})
+            correct = reinforcement is not None and reinforcement > 0
+            self.curve.append(correct)
+            if phase.until_steady is not None and phase.until_steady.update(correct):
+                steady = True
+                break
+        self._finish(phase, f"{phase.name}:{name}", cycle, steady)
+
+    def _run_architecture(self, phase: Phase) -> None:
+        arch, program = self.architecture, self.program
+        arch.frozen = set(arch.order) - set(phase.learning)
+        steady, cycle = False, 0
+        for cycle in range(1, phase.cycles + 1):
+            decision = arch.act(self.world.sensors())
+            move = self.world.execute(decision.command)
+            verdict = program.judge_move(move)
+            correct = verdict is not None and verdict.correct
+            if phase.reinforcement == "global":
+                r = None if verdict is None else program.reinforcement(verdict.correct)
+                reinforcement = {n: r for n in decision.chain}
+            else:
+                on_chain = set(decision.chain)
+                reinforcement = {n: self.own_reinforcement(n, decision, move) for n in phase.learning
+                                 if arch.is_switch(n) or n in on_chain}
+            arch.learn(reinforcement)
+            self.curve.append(correct)
+            if phase.until_steady is not None and phase.until_steady.update(correct):
+                steady = True
+                break
+        self._finish(phase, phase.name, cycle, steady)
+
+    def test(self, cycles: int) -> Tally:
+        """A test session (L219): every module frozen, actions still chosen by strength."""
+        arch, program = self.architecture, self.program
+        frozen = set(arch.frozen)
+        arch.frozen = set(arch.order)
+        tally = Tally()
+        for _ in range(cycles):
+            decision = arch.act(self.world.sensors())
+            move = self.world.execute(decision.command)
+            verdict = program.judge_move(move)
+            arch.learn({})
+            if verdict is not None:
+                tally.add(verdict.goal, verdict.correct)
+        arch.frozen = frozen
+        return tally
