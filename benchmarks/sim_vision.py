@@ -132,8 +132,8 @@ def _detection_range_m(client_id: int, vision: StereoVision) -> float:
 
 
 def run(*, repeats: int, progress: bool) -> dict:
-    """Figures for docs/humanoid-vision.md: ms per frame by resolution, windowed frames, range, and
-    :func:`rtf_vision`."""
+    """Figures for docs/humanoid-vision.md: ms per frame by resolution, windowed frames, range
+    (``hfa bench sim`` reports :func:`rtf_vision`)."""
     client = p.connect(p.DIRECT)
     try:
         build_field(client, ball_height_m=EYE_M)
@@ -153,5 +153,4 @@ def run(*, repeats: int, progress: bool) -> dict:
             out[f"detection_range_m_noise_{noise_sd:g}"] = _detection_range_m(client, vision)
     finally:
         p.disconnect(client)
-    out.update(rtf_vision(repeats=repeats, progress=progress))
     return out
