@@ -3,9 +3,8 @@
 ``rtf_vision`` is the real-time factor of the whole simulation (physics, gait, vision at 10 Hz)
 while a feature-driven servo finds and approaches the ball for 10 s from each start pose, so the
 runs mix searching (pose 2: both cameras, full views) and tracking (poses 1 and 3: the master,
-small windows). The
-baseline replays the same motions with the vision switched off (one frame per ten simulated
-seconds), so it walks the same walk.
+small windows). The baseline replays the same motions with the vision switched off (one frame
+per ten simulated seconds), so it walks the same walk.
 """
 
 from __future__ import annotations
