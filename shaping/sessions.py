@@ -9,7 +9,8 @@ Credit under global reinforcement goes to the modules on the executed chain (the
 chose and the basic module whose command ran); modules off the chain perform without learning
 that cycle (notes C.2 #16). Under modular reinforcement a basic module is rewarded when its
 upward bit says whether its behaviour's releaser is present ("whether the sending ICS wants to
-do something", L204) and, if present, its move is correct for its behaviour; a switch is rewarded
+do something", L204) and its move is correct for its behaviour, or, with the releaser absent, it
+proposes to stand still; a switch is rewarded
 when it selects the module under which the highest-priority active behaviour of its subtree lies.
 """
 
@@ -20,6 +21,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from hfa.world import Motion
 from shaping.architectures import Architecture, Decision
 from shaping.policies import Phase
 from shaping.trainers import ReinforcementProgram
@@ -46,6 +48,18 @@ class Tally:
         out: dict[str, float | None] = {"global": self.correct / self.total if self.total else None}
         out.update({g: c / t for g, (c, t) in sorted(self.by_goal.items())})
         return out
+
+
+WANDER_STRAIGHT = 0.75
+"""While a module trained alone has nothing to do, the mouse runs straight ahead with this
+probability each cycle, else takes a random command: it crosses the arena, so lessons start from
+varied places."""
+
+
+def _wander(world: AutonoMouseWorld, rng: np.random.Generator) -> int:
+    if rng.random() < WANDER_STRAIGHT:
+        return world.MOTIONS[Motion.FORWARD]
+    return int(rng.integers(1 << world.motor_bits))
 
 
 def _wanted_bits(active: bool, upward: int) -> int:
@@ -102,8 +116,9 @@ class Session:
         upward = arch.output_bits(name)[1]
         if not active and not upward:
             return None
-        ok = up == _wanted_bits(active, upward) and (not active or program.correct(behaviour, move))
-        return program.reinforcement(ok)
+        command, _ = arch.split(name, action)
+        fits = program.correct(behaviour, move) if active else command is None or self.world.stands_still(command)
+        return program.reinforcement(up == _wanted_bits(active, upward) and fits)
 
     # ------------------------------------------------------------------ phases
 
@@ -123,13 +138,19 @@ class Session:
             phase.until_steady.reset()
 
     def _run_alone(self, phase: Phase, name: str) -> None:
-        arch = self.architecture
+        """Train one basic module on its own. While its behaviour's releaser is absent the module
+        is judged (bit 0, stand still) but the mouse wanders (see ``WANDER_STRAIGHT``), else an
+        Escape module would learn to sit in its lair for good."""
+        arch, behaviour = self.architecture, self.architecture.behaviour(name)
         world = self._fresh_world()
+        wander = np.random.default_rng(self.seeds.spawn(1)[0])
         arch.frozen.discard(name)
         steady, cycle = False, 0
         for cycle in range(1, phase.cycles + 1):
             action = arch.act_alone(name, world.sensors())
             command, _ = arch.split(name, action)
+            if not self.program.active(behaviour, world.geometry()):
+                command = _wander(world, wander)
             move = world.execute(command)
             reinforcement = self.own_reinforcement(name, action, move)
             arch.learn({name: reinforcement})

@@ -144,6 +144,10 @@ class AutonoMouseWorld(World):
         self._advance_objects()
         self.n_cycles += 1
 
+    def stands_still(self, command: int | None) -> bool:
+        """Whether a motor command leaves the mouse where it is and facing the same way."""
+        return self._wheels(command) == (0, 0)
+
     def execute(self, command: int | None) -> Move:
         """One cycle of a learning agent: drive ``command``, tick, return what the trainer judges."""
         self.body.drive(command)
