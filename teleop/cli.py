@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import tempfile
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 from rich.progress import Progress
@@ -19,10 +21,30 @@ class CommandError(Error, ValueError):
     """Bad command-line input."""
 
 
+@contextmanager
+def _quiet_stdout():
+    """Send what the simulator's C code prints on file descriptor 1 to stderr, so stdout holds only our output."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    os.dup2(2, 1)
+    try:
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
 def _checked(fn):
+    """Run a command whose function returns ``(exit code, stdout lines)``; bad input becomes one error line."""
+
     def run(args: argparse.Namespace) -> int:
         try:
-            return fn(args)
+            with _quiet_stdout():
+                code, lines = fn(args)
+            for line in lines:
+                print(line)
+            return code
         except (ValueError, KeyError) as exc:
             if isinstance(exc, Error):
                 raise
@@ -42,23 +64,25 @@ def _tick_bar(progress: Progress, total_s: float, tick_s: float):
 
 
 @_checked
-def _replay(args: argparse.Namespace) -> int:
+def _replay(args: argparse.Namespace) -> tuple[int, list[str]]:
+    lines: list[str] = []
     demo = demonstration.load(args.demo)
     t0 = time.perf_counter()
     phases = demonstration.replay(demo, library=args.library, save_name=args.save)
     out = {"demo": args.demo, "library": args.library, "phases": phases, "examples_match": all(p["examples_match"] for p in phases),
            "wall_time_s": round(time.perf_counter() - t0, 2)}
     if args.json:
-        print(json.dumps(out))
+        lines.append(json.dumps(out))
     else:
         for p in phases:
             saved = f", saved as {p['name']!r}" if p["saved"] else ""
-            print(f"{p['name']}: {p['n_examples']} examples, {'identical to' if p['examples_match'] else 'DIFFERENT FROM'} the recorded ones{saved}")
-    return 0 if out["examples_match"] else 1
+            lines.append(f"{p['name']}: {p['n_examples']} examples, {'identical to' if p['examples_match'] else 'DIFFERENT FROM'} the recorded ones{saved}")
+    return (0 if out["examples_match"] else 1), lines
 
 
 @_checked
-def _eval(args: argparse.Namespace) -> int:
+def _eval(args: argparse.Namespace) -> tuple[int, list[str]]:
+    lines: list[str] = []
     if args.demo:
         spec = demonstration.load(args.demo)["world"]
     else:
@@ -68,19 +92,20 @@ def _eval(args: argparse.Namespace) -> int:
     if args.out:
         figures["files"] = evaluation.write_results(figures, args.out)
     if args.json:
-        print(json.dumps({k: v for k, v in figures.items() if k != "trials"}))
+        lines.append(json.dumps({k: v for k, v in figures.items() if k != "trials"}))
     else:
         for label, r in figures["per_start"].items():
-            print(f"start {label}: reached {r['n_reached']}/{r['n_trials']}, median {r['median_time_s']} s, fell {r['n_fell']}, "
-                  f"median final distance {r['median_final_distance_m']} m")
-        print(f"overall: {figures['success_rate']:.0%} reached, median {figures['median_time_s']} s, {figures['wall_time_s']} s wall")
+            lines.append(f"start {label}: reached {r['n_reached']}/{r['n_trials']}, median {r['median_time_s']} s, fell {r['n_fell']}, "
+                         f"median final distance {r['median_final_distance_m']} m")
+        lines.append(f"overall: {figures['success_rate']:.0%} reached, median {figures['median_time_s']} s, {figures['wall_time_s']} s wall")
         if args.out:
             print(f"wrote {', '.join(figures['files'].values())}", file=sys.stderr)
-    return 0
+    return 0, lines
 
 
 @_checked
-def _record(args: argparse.Namespace) -> int:
+def _record(args: argparse.Namespace) -> tuple[int, list[str]]:
+    lines: list[str] = []
     from teleop import recording
 
     spec = {"kind": args.world, "params": {}}
@@ -97,12 +122,12 @@ def _record(args: argparse.Namespace) -> int:
            "phases": [{"name": p["name"], "n_examples": p["n_examples"], "n_directives": sum(e["op"] == "direct" for e in p["events"])} for p in demo["phases"]],
            "wall_time_s": round(time.perf_counter() - t0, 2)}
     if args.json:
-        print(json.dumps(out))
+        lines.append(json.dumps(out))
     else:
         for p in out["phases"]:
-            print(f"{p['name']}: {p['n_examples']} examples from {p['n_directives']} directives")
-        print(f"wrote {args.out}: {out['simulated_s']} s simulated, {out['wall_time_s']} s wall")
-    return 0
+            lines.append(f"{p['name']}: {p['n_examples']} examples from {p['n_directives']} directives")
+        lines.append(f"wrote {args.out}: {out['simulated_s']} s simulated, {out['wall_time_s']} s wall")
+    return 0, lines
 
 
 def add_replay_parser(subparsers) -> None:

@@ -3,7 +3,7 @@
 The plan is a list of :class:`Episode` s. In a training episode the demonstrator directs every
 move; in a testing episode the automaton drives and the demonstrator corrects it whenever it
 disagrees (each correction is followed by a refit and more testing), as the paper's demonstrators
-did. The loop reads everything it needs from the session (episode, mode, tick, state), so
+did; it first lets the automaton make its own first move out of ``start``. The loop reads everything it needs from the session (episode, mode, tick, state), so
 :func:`run` continues a session resumed from its journal exactly where the journal ends, and the
 rest of the run is the one an uninterrupted process would have made.
 """
@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from hfa.automaton import START
 from teleop.demonstrators import Demonstrator
 from teleop.session import Session
 from teleop.worlds import check_start
@@ -79,7 +80,8 @@ def run(session: Session, demonstrator: Demonstrator, plan: list[Episode], *, sa
             following = plan[session.episode + 1]
             session.reset(seed=following.seed, start=following.start)
             continue
-        if session.last_directive_tick != session.tick:
+        fresh_start = session.state == START and session.state_entered_tick == session.tick
+        if session.last_directive_tick != session.tick and not (episode.test and fresh_start):
             want = demonstrator.act(session)
             if want is not None:
                 session.direct(want)
