@@ -28,10 +28,10 @@ Example:
 from shaping.errors import Error, MessageError, NotInitialised, ParameterError
 from shaping.messages import (EFFECTOR_TAG, ENVIRONMENT_TAG, INTERNAL_TAG, MEMORY_TAG, MessageList,
                               condition_string, encode_message, message_string, parse_action, parse_condition)
-from shaping.system import ClassifierSystem, MatchSet
+from shaping.system import ClassifierSystem, MatchSet, is_steady_state
 
 __all__ = [
-    "ClassifierSystem", "MatchSet", "MessageList", "encode_message", "message_string", "parse_condition",
+    "ClassifierSystem", "MatchSet", "MessageList", "is_steady_state", "encode_message", "message_string", "parse_condition",
     "condition_string", "parse_action", "ENVIRONMENT_TAG", "INTERNAL_TAG", "EFFECTOR_TAG", "MEMORY_TAG",
     "Error", "MessageError", "NotInitialised", "ParameterError",
 ]

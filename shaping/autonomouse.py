@@ -4,7 +4,8 @@ Shared geometry of every AutonoMouse world (Robot Shaping L237-L264; notes
 ``robot-shaping-ch4_5.md`` §4). Coordinates are pixels, x to the right and y up, headings in
 radians counter-clockwise from +x; a bearing is the angle of an object from the heading, positive
 to the left. The book gives no wheelbase, so the kinematics are chosen to quantise motion into the
-8 directions its Fig. 4.10 counts (see :func:`move`).
+8 directions its Fig. 4.10 counts (see :func:`move`); the eye regions and motor steps are those
+of :mod:`shaping.chase`.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from typing import Sequence
 import numpy as np
 
 from hfa.world import Motion
+from shaping.chase import AHEAD, LEFT, MOTOR_STEPS, NOT_SEEN, RIGHT, light_region
 
 ARENA_WIDTH_PX = 640.0
 ARENA_HEIGHT_PX = 480.0
@@ -26,7 +28,7 @@ MAX_SPEED_PX = 2 * STEP_PX
 TURN_PER_STEP_RAD = math.radians(45.0)
 """Heading change per step of difference between the wheels (chosen: one wheel alone turns 45°)."""
 
-WHEEL_STEPS = {0b00: -1, 0b01: 0, 0b10: 1, 0b11: 2}
+WHEEL_STEPS = dict(enumerate(MOTOR_STEPS))
 """Fig. 4.2 motor code of one wheel: one step back, still, one step forward, two steps forward."""
 MOTOR_BITS = 4
 """A motor command: the left wheel's 2 bits, then the right wheel's."""
@@ -37,8 +39,6 @@ BACKWARD = 0b0000
 MOTION_COMMANDS = {Motion.FORWARD: FORWARD_FAST, Motion.LEFT: 0b0010, Motion.RIGHT: 0b1000, Motion.STOP: STILL}
 """How the toolkit's locomotion commands map to motor codes (turns are on the spot, 90°)."""
 
-NOT_SEEN, RIGHT, LEFT, AHEAD = 0b00, 0b01, 0b10, 0b11
-"""Two-eye position codes (L362): no object, on the right, on the left, ahead."""
 POSITION_NAMES = {NOT_SEEN: "none", RIGHT: "right", LEFT: "left", AHEAD: "ahead"}
 
 
@@ -65,16 +65,15 @@ def wheel_steps(command: int | None) -> tuple[int, int]:
 
 
 def move(pose: Pose, left_steps: int, right_steps: int) -> Pose:
-    """The pose after one cycle: turn by 45° per step of wheel difference, then roll the mean.
-
-    With wheel steps in {-1, 0, 1, 2} every move goes in one of 8 directions 45° apart from the
-    heading (or stays put), as Fig. 4.10 counts them. The arena walls stop the mouse.
-    """
-    heading = pose.heading_rad + (right_steps - left_steps) * TURN_PER_STEP_RAD
+    """The pose after one cycle, by the differential drive of :meth:`shaping.chase.ChaseWorld.move`:
+    the heading turns 45° per step of wheel difference and the mouse rolls the mean wheel travel
+    along the mid-turn heading. The arena walls stop it."""
+    turn = (right_steps - left_steps) * TURN_PER_STEP_RAD
+    heading = pose.heading_rad + turn / 2
     distance = (left_steps + right_steps) / 2.0 * STEP_PX
     x = min(max(pose.x_px + distance * math.cos(heading), 0.0), ARENA_WIDTH_PX)
     y = min(max(pose.y_px + distance * math.sin(heading), 0.0), ARENA_HEIGHT_PX)
-    return Pose(x, y, math.remainder(heading, math.tau))
+    return Pose(x, y, math.remainder(pose.heading_rad + turn, math.tau))
 
 
 def distance(a: tuple[float, float], b: tuple[float, float]) -> float:
@@ -86,14 +85,8 @@ def bearing(pose: Pose, point: tuple[float, float]) -> float:
     return math.remainder(math.atan2(point[1] - pose.y_px, point[0] - pose.x_px) - pose.heading_rad, math.tau)
 
 
-def two_eye_code(angle_rad: float) -> int:
-    """Two 180° eyes overlapping 90° ahead (L240): AHEAD, LEFT, RIGHT, or NOT_SEEN behind."""
-    a = abs(angle_rad)
-    if a <= math.pi / 4:
-        return AHEAD
-    if a <= 3 * math.pi / 4:
-        return LEFT if angle_rad > 0 else RIGHT
-    return NOT_SEEN
+two_eye_code = light_region
+"""Two 180° eyes overlapping 90° ahead (L240): AHEAD, LEFT, RIGHT, or NOT_SEEN behind."""
 
 
 def four_eye_code(angle_rad: float) -> int:

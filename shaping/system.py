@@ -31,6 +31,19 @@ _EMPTY = np.zeros(0, dtype=np.int64)
 _WEIGHT_FLOOR = 1e-6  # selection weight of a classifier whose bid is <= 0 (§2.3, proposed)
 
 
+def is_steady_state(energies: Sequence[float], window: int) -> bool:
+    """The ICS steady-state test on the last ``2 * window`` energies (L99-L101).
+
+    True iff every one of the last ``window`` values lies within [min, max] of the ``window``
+    values before them; False while fewer than ``2 * window`` values exist.
+    """
+    if len(energies) < 2 * window:
+        return False
+    older = energies[len(energies) - 2 * window : len(energies) - window]
+    recent = energies[len(energies) - window :]
+    return min(recent) >= min(older) and max(recent) <= max(older)
+
+
 class MatchSet:
     """MS: the classifiers whose two conditions are each matched by at least one message (L80).
 
@@ -124,6 +137,8 @@ class ClassifierSystem(BaseEstimator):
         action_: ``(n_classifiers,)`` int64, the action messages.
         strength_: ``(n_classifiers,)`` float64, Str(C).
         message_list_: The message list matched by the last :meth:`act`.
+        winners_: ``(effector, internal)``: the classifiers that won the last cycle, i.e. post to
+            MLEFF (they proposed the executed action) and to MLI (they won the auction).
         match_set_: The match set of the last :meth:`act`.
         n_cycles_: Cycles completed. ``ga_cycles_``: the cycles at which the GA ran.
         n_covered_: Classifiers created by the cover detector and cover effector.
@@ -375,6 +390,7 @@ class ClassifierSystem(BaseEstimator):
         internal_winners = self.auction(match_set)
         self.message_list_ = message_list
         self.match_set_ = match_set
+        self.winners_ = (effector_winners, internal_winners)
         self._pending = (match_set, effector_winners, internal_winners)
         return action
 
@@ -632,13 +648,9 @@ class ClassifierSystem(BaseEstimator):
         if total is None:
             total = self._strength_sum = float(self.strength_.sum())
         energy.append(total)
-        k = self.energy_window
-        if len(energy) > 2 * k:
+        if len(energy) > 2 * self.energy_window:
             del energy[0]
-        if len(energy) < 2 * k:
-            return False
-        older, recent = energy[:k], energy[k:]
-        return min(recent) >= min(older) and max(recent) <= max(older)
+        return is_steady_state(energy, self.energy_window)
 
     def ga(self) -> None:
         """The GA (L90-L95): the m strongest are mated at random, crossed at one point (Pc) and

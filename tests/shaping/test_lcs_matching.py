@@ -1,0 +1,74 @@
+"""Matching against a naive string reference, and the match-set semantics of L80 and L351."""
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from shaping import ClassifierSystem, MessageList
+
+EMPTY = np.zeros(0, dtype=np.int64)
+
+
+def matches(condition: str, message: str) -> bool:
+    """Naive reference: every symbol of the condition is # or equals the message bit."""
+    return all(c == "#" or c == m for c, m in zip(condition, message, strict=True))
+
+
+@st.composite
+def populations(draw):
+    k = draw(st.integers(3, 10))
+    n = draw(st.integers(2, 12))
+    ternary = st.text("01#", min_size=k, max_size=k)
+    binary = st.text("01", min_size=k, max_size=k)
+    rules = draw(st.lists(st.tuples(ternary, ternary, binary), min_size=n, max_size=n))
+    messages = draw(st.lists(binary, min_size=1, max_size=4))
+    return k, rules, messages
+
+
+@settings(max_examples=150, deadline=None)
+@given(populations())
+def test_match_equals_naive_reference(case):
+    k, rules, messages = case
+    lcs = ClassifierSystem(n_classifiers=len(rules), message_length=k, effector_length=1, ga_n_replaced=1,
+                           random_state=0).reset(rules=rules)
+    values = np.array([int(m, 2) for m in messages], dtype=np.int64)
+    match_set = lcs.match(MessageList(values, EMPTY, [], 0))
+    expected = {i for i, (c1, c2, _) in enumerate(rules)
+                if any(matches(c1, m) for m in messages) and any(matches(c2, m) for m in messages)}
+    assert set(match_set.classifiers.tolist()) == expected
+    effector = {i for i in expected if rules[i][2][:2] == "10"}
+    assert set(match_set.effector.tolist()) == effector
+    assert set(match_set.internal.tolist()) == expected - effector
+    for j, m in enumerate(messages):
+        for i, (c1, c2, _) in enumerate(rules):
+            assert match_set.hits[j, i] == matches(c1, m)
+            assert match_set.hits[j, len(rules) + i] == matches(c2, m)
+
+
+def test_both_conditions_may_use_different_messages_or_the_same():
+    rules = [("00####", "01####", "100000"),   # needs an environment and an internal message
+             ("00##1#", "00####", "100000"),   # one message can satisfy both conditions
+             ("11####", "00####", "100000")]   # first condition matched by nothing
+    lcs = ClassifierSystem(n_classifiers=3, ga_n_replaced=1, random_state=0).reset(rules=rules)
+    env = np.array([0b000010], dtype=np.int64)
+    alone = lcs.match(MessageList(env, EMPTY, [], 0))
+    assert alone.classifiers.tolist() == [1]
+    with_internal = lcs.match(MessageList(env, np.array([0b010000]), [[2]], 1))
+    assert with_internal.classifiers.tolist() == [0, 1]
+
+
+def test_classifier_of_nine_bit_messages_has_27_symbols():
+    lcs = ClassifierSystem(message_length=9, random_state=0).reset()
+    c1, c2, action, _ = lcs.classifiers()[0]
+    assert len(c1 + c2 + action) == 27
+    assert set(action) <= {"0", "1"}
+
+
+def test_inhibited_classifiers_are_not_matched():
+    rules = [("00####", "00####", "101010")] * 4
+    lcs = ClassifierSystem(n_classifiers=4, ga_n_replaced=1, inhibition_threshold=0.3, random_state=0).reset(rules=rules)
+    lcs.strength_[:] = [100.0, 100.0, 100.0, 10.0]  # 10 < 0.3 * mean(77.5)
+    active = lcs.inhibition()
+    assert active.tolist() == [True, True, True, False]
+    match_set = lcs.match(MessageList(np.array([0]), EMPTY, [], 0), active)
+    assert match_set.classifiers.tolist() == [0, 1, 2]
