@@ -22,7 +22,7 @@ from hfa.library import write_atomic
 from hfa.world import World
 from teleop import worlds
 from teleop.errors import DemoError, Error
-from teleop.events import BEGIN_FIELDS, check_begin, check_event, examples_digest, state_names
+from teleop.events import BEGIN_FIELDS, check_begin, check_event, examples_digest, loads, state_names
 from teleop.session import Session
 
 FORMAT = "hfa-demo"
@@ -48,19 +48,6 @@ def write(path: str | os.PathLike, demo: Mapping[str, Any]) -> None:
     write_atomic(Path(path), json.dumps(demo, indent=1, allow_nan=False) + "\n")
 
 
-def _refuse_constant(name: str):
-    raise ValueError(f"{name} is not a number JSON allows")
-
-
-def _no_duplicates(pairs):
-    out = {}
-    for key, value in pairs:
-        if key in out:
-            raise ValueError(f"duplicate key {key!r}")
-        out[key] = value
-    return out
-
-
 def load(path: str | os.PathLike) -> dict[str, Any]:
     """Read and validate a demonstration file; :class:`DemoError` names the file, field and value."""
     try:
@@ -68,7 +55,7 @@ def load(path: str | os.PathLike) -> dict[str, Any]:
     except (OSError, UnicodeDecodeError) as exc:
         raise DemoError(f"{path}: cannot be read: {exc}") from None
     try:
-        doc = json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_refuse_constant)
+        doc = loads(text)
     except (ValueError, RecursionError) as exc:
         raise DemoError(f"{path}: not a valid JSON document: {exc}") from None
     return check(doc, str(path))

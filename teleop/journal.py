@@ -19,7 +19,7 @@ from typing import Any
 
 from hfa.world import World
 from teleop.errors import Error, JournalError
-from teleop.events import check_begin, check_event, state_names
+from teleop.events import check_begin, check_event, loads, state_names
 from teleop.session import Session
 
 FORMAT = "hfa-teleop-journal"
@@ -80,13 +80,6 @@ class JournalContents:
     skipped_bytes: int = 0
 
 
-def _strict_loads(text: str) -> Any:
-    def refuse(name: str):
-        raise ValueError(f"{name} is not a number JSON allows")
-
-    return json.loads(text, parse_constant=refuse)
-
-
 def read(path: str | os.PathLike) -> JournalContents:
     """Read and validate a journal; a half-written last line is skipped and reported, not an error."""
     path = Path(path)
@@ -105,7 +98,7 @@ def read(path: str | os.PathLike) -> JournalContents:
         try:
             if last:
                 raise ValueError("no newline at the end")
-            record = _strict_loads(raw.decode("utf-8"))
+            record = loads(raw.decode("utf-8"))
             if not isinstance(record, dict):
                 raise ValueError("a line must hold one JSON object")
         except (ValueError, UnicodeDecodeError) as exc:

@@ -29,7 +29,7 @@ from collections import deque
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Sequence
 
-from hfa.automaton import START, Automaton
+from hfa.automaton import Automaton
 from hfa.behaviors.atomic import ATOMIC, make_atomic
 from hfa.features import Feature
 from hfa.learners.blame import blame as blame_examples

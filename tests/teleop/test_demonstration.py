@@ -6,7 +6,6 @@ import pytest
 
 from hfa.library import Library
 from teleop import DemoError, demonstration
-from teleop.cli import _replay
 from teleop.recording import record
 from teleop.worlds import make_world
 

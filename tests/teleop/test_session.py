@@ -9,7 +9,7 @@ from hfa.library import Library
 from teleop import Session, SessionError
 from teleop.clock import RealtimeClock
 from teleop.demonstrators import ExpertDemonstrator
-from teleop.recording import BALL_SERVO_FEATURES, BALL_SERVO_STATES
+from teleop.recording import BALL_SERVO_FEATURES
 from teleop.script import Episode, run
 from teleop.worlds import make_world
 
