@@ -5,6 +5,9 @@ while a feature-driven servo finds and approaches the ball for 10 s from each st
 runs mix searching (pose 2: both cameras, full views) and tracking (poses 1 and 3: the master,
 small windows). The baseline replays the same motions with the vision switched off (one frame
 per ten simulated seconds), so it walks the same walk.
+
+Times are this process's CPU seconds (``time.process_time``): the cost on one core, which other
+jobs on a shared machine do not inflate the way they inflate wall time.
 """
 
 from __future__ import annotations
@@ -44,9 +47,9 @@ class _TimedVision(StereoVision):
     n_frames = 0
 
     def sense(self, client_id, camera_poses):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         sighting = super().sense(client_id, camera_poses)
-        self.seconds += time.perf_counter() - t0
+        self.seconds += time.process_time() - t0
         self.n_frames += sighting.n_frames
         return sighting
 
@@ -64,7 +67,7 @@ def _episode(vision_hz: float, start: int, seed: int, motions: list[Motion] | No
         closest_m = world.ball_distance_m()
         vision.seconds, vision.n_frames = 0.0, 0
         commanded: list[Motion] = []
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         while world.time_s < EPISODE_S - 1e-9:
             if motions is not None:
                 motion = motions[len(commanded)]
@@ -74,9 +77,9 @@ def _episode(vision_hz: float, start: int, seed: int, motions: list[Motion] | No
             world.body.locomote(motion)
             world.tick()
             closest_m = min(closest_m, world.ball_distance_m())
-        wall_s = time.perf_counter() - t0
+        cpu_s = time.process_time() - t0
         return {
-            "rtf": world.time_s / wall_s,
+            "rtf": world.time_s / cpu_s,
             "closest_m": closest_m,
             "vision_ms_per_sim_s": vision.seconds * 1000 / world.time_s,
             "frames_per_sim_s": vision.n_frames / world.time_s,
@@ -110,10 +113,10 @@ def rtf_vision(*, repeats: int, progress: bool) -> dict:
 
 
 def _ms_per_frame(client_id: int, pose, window: Window, n: int) -> float:
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     for _ in range(n):
         render(client_id, pose, window)
-    return (time.perf_counter() - t0) / n * 1000
+    return (time.process_time() - t0) / n * 1000
 
 
 def _detection_range_m(client_id: int, vision: StereoVision) -> float:
