@@ -158,11 +158,11 @@ class StereoVision:
         at ``window_px`` across (at least the full view's scale, at most native), or None when the
         ball is so close that the window would be most of the image."""
         side = 3 * max(blob.u1 - blob.u0, blob.v1 - blob.v0) + 64
-        if side >= NATIVE_HEIGHT_PX:
-            return None
         scale = min(1.0, max(self.window_px / side, self._full.scale))
         n_px = max(4, round(side * scale))
         side = n_px / scale
+        if side >= NATIVE_HEIGHT_PX:
+            return None
         u0 = min(max(blob.x_px - side / 2, 0.0), NATIVE_WIDTH_PX - side)
         v0 = min(max((blob.v0 + blob.v1) / 2 - side / 2, 0.0), NATIVE_HEIGHT_PX - side)
         return Window(u0, v0, u0 + side, v0 + side, n_px, n_px)
