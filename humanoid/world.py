@@ -25,7 +25,7 @@ class HumanoidWorld(World):
 
     Args:
         tick_s: Simulated seconds per tick (a whole number of physics steps).
-        vision_hz: Vision frames per simulated second.
+        vision_hz: Vision frames per simulated second (the period is rounded to whole physics steps).
         vision: The stereo detector (default: :class:`StereoVision` with its defaults).
         servo_noise: Passed to the robot.
         lesions: Passed to the robot.
@@ -52,7 +52,11 @@ class HumanoidWorld(World):
         self.ball_height_m = ball_height_m
         self.seed = seed
         self.client_id: int | None = p.connect(p.DIRECT)
-        self.reset()
+        try:
+            self.reset()
+        except BaseException:
+            self.close()
+            raise
 
     @property
     def features(self) -> tuple[Feature, ...]:
@@ -83,6 +87,8 @@ class HumanoidWorld(World):
         self.field: Field = build_field(client, ball_height_m=height)
         self.body = self.robot
         self._steps_per_tick = max(1, round(self.tick_s / self.robot.physics_dt))
+        if abs(self._steps_per_tick * self.robot.physics_dt - self.tick_s) > 1e-9:
+            raise ValueError(f"tick_s must be a whole number of physics steps of {self.robot.physics_dt} s, got {self.tick_s}")
         self._steps_per_frame = max(1, round(1.0 / (self.vision_hz * self.robot.physics_dt)))
         self._n_steps = 0
         self.vision.reset(seed=int(vision_seed))

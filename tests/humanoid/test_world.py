@@ -78,6 +78,8 @@ def test_bad_options_are_refused(world):
         world.reset(options={"start": 7})
     with pytest.raises(ValueError, match="tick_s"):
         HumanoidWorld(tick_s=0)
+    with pytest.raises(ValueError, match="whole number of physics steps"):
+        HumanoidWorld(tick_s=0.0123)
 
 
 def test_close_is_safe_twice_and_a_closed_world_refuses_to_tick():
