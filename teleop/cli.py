@@ -53,6 +53,20 @@ def _checked(fn):
     return run
 
 
+def _params(items: list[str]) -> dict:
+    """``KEY=VALUE`` world parameters, each value JSON (``servo_noise=true``, ``tick_s=0.05``)."""
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise CommandError(f"--param: expected KEY=VALUE, got {item!r}")
+        try:
+            out[key] = json.loads(value)
+        except ValueError:
+            raise CommandError(f"--param {key}: {value!r} is not a JSON value (true, 0.05, ...)") from None
+    return out
+
+
 def _tick_bar(progress: Progress, total_s: float, tick_s: float):
     task = progress.add_task("simulated s", total=total_s)
 
@@ -83,10 +97,8 @@ def _replay(args: argparse.Namespace) -> tuple[int, list[str]]:
 @_checked
 def _eval(args: argparse.Namespace) -> tuple[int, list[str]]:
     lines: list[str] = []
-    if args.demo:
-        spec = demonstration.load(args.demo)["world"]
-    else:
-        spec = {"kind": args.world, "params": {}}
+    spec = demonstration.load(args.demo)["world"] if args.demo else {"kind": args.world, "params": {}}
+    spec = {"kind": spec["kind"], "params": {**spec["params"], **_params(args.param)}}
     figures = evaluation.evaluate(args.library, args.name, world=spec, starts=worlds.parse_starts(args.starts), trials=args.trials,
                                   time_limit_s=args.time_limit, seed=args.seed, n_jobs=args.jobs, progress=True)
     if args.out:
@@ -147,6 +159,8 @@ def add_eval_parser(subparsers) -> None:
     p.add_argument("--library", required=True, help="the library file")
     p.add_argument("--world", choices=worlds.KINDS, default="humanoid", help="world kind (default: humanoid)")
     p.add_argument("--demo", help="take the world kind and parameters from this demonstration file instead")
+    p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
+                   help="world parameter (JSON value), e.g. servo_noise=true for run-to-run variation on the humanoid")
     p.add_argument("--starts", default="1,2,3", help='start poses: "1,2,3" or "x,y,yaw;x,y,yaw" (metres, radians)')
     p.add_argument("--trials", type=int, default=10, help="trials per start pose")
     p.add_argument("--time-limit", type=float, default=120.0, help="simulated seconds per trial")

@@ -57,5 +57,9 @@ def test_bad_starts_and_names_fail_with_one_line(trained, capsys):
     assert "pose number must be one of [1, 2, 3], got 4" in capsys.readouterr().err
     assert main(["eval", "nothing", "--library", str(trained), "--world", "toy"]) == 1
     assert "no automaton named 'nothing'" in capsys.readouterr().err
+    assert main(["eval", "ball_servo", "--library", str(trained), "--world", "toy", "--param", "servo_noise=true"]) == 1
+    assert "world.params.servo_noise: not a parameter of the toy world" in capsys.readouterr().err
+    assert main(["eval", "ball_servo", "--library", str(trained), "--world", "toy", "--param", "tick_s"]) == 1
+    assert "--param: expected KEY=VALUE, got 'tick_s'" in capsys.readouterr().err
     assert parse_starts("1,3") == [1, 3]
     assert parse_starts("0.5,1,0;1,1,0") == [[0.5, 1.0, 0.0], [1.0, 1.0, 0.0]]
