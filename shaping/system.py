@@ -16,6 +16,7 @@ an integer, so matching every classifier against every message is one NumPy expr
 
 from __future__ import annotations
 
+import math
 from bisect import bisect_right
 from itertools import accumulate
 from typing import Any, Callable, Sequence
@@ -321,7 +322,7 @@ class ClassifierSystem(BaseEstimator):
         if self.bid_specificity_exponent:
             specificity = (np.bitwise_count(care[0]) + np.bitwise_count(care[1])) / (2 * self.message_length)
             self._bid_factor[rows] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
-        self._n_varied -= np.count_nonzero(self._reward_stats[rows, 0] >= 2.0)
+        self._n_varied -= int(np.count_nonzero(self._reward_stats[rows, 0] >= 2.0))
         self._reward_stats[rows] = 0.0
         self._reward_var[rows] = 0.0
         self._mutespec_var[rows] = 0.0
@@ -521,9 +522,10 @@ class ClassifierSystem(BaseEstimator):
         self._pending = None
         if reinforcement is not None:
             reinforcement = float(reinforcement)
-            if not np.isfinite(reinforcement):
+            if not math.isfinite(reinforcement):
                 raise MessageError(f"learn: reinforcement must be finite, got {reinforcement}")
-            self.bucket_brigade(match_set, np.concatenate((effector_winners, internal_winners)))
+            winners = np.concatenate((effector_winners, internal_winners)) if internal_winners.size else effector_winners
+            self.bucket_brigade(match_set, winners)
             self.reinforce(reinforcement, effector_winners)
             self.tax()
         self._posted = self._post(internal_winners, effector_winners)
@@ -592,7 +594,7 @@ class ClassifierSystem(BaseEstimator):
         stats = self._reward_stats[classifiers] + (1.0, reward, reward * reward)
         self._reward_stats[classifiers] = stats
         count, total, squares = stats.T
-        self._n_varied += np.count_nonzero(count == 2.0)
+        self._n_varied += int(np.count_nonzero(count == 2.0))
         mean = total / count
         variance = squares / count - mean * mean  # rounding may leave -1e-15 for constant rewards
         self._reward_var[classifiers] = variance
@@ -720,7 +722,7 @@ class ClassifierSystem(BaseEstimator):
         strength = self.strength_.copy()
         strength[match_set.effector] = np.inf
         strength[match_set.internal] = np.inf
-        row = np.array([int(np.argmin(strength))])
+        row = np.array([int(strength.argmin())])
         self._write(row, care[:, None], (messages & care)[:, None], self._random_actions(1), self.strength_.mean())
         self.n_covered_ += 1
         r = int(row[0])
@@ -755,7 +757,7 @@ class ClassifierSystem(BaseEstimator):
         value = self.rng_.integers(0, 1 << self.message_length, size=2, dtype=np.int64)
         padding = int(self.rng_.integers(0, 1 << self._effector_shift))
         action = (((self.effector_tag << self.effector_length) | command) << self._effector_shift) | padding
-        row = np.array([int(np.argmin(self.strength_))])
+        row = np.array([int(self.strength_.argmin())])
         self._write(row, care[:, None], value[:, None], np.array([action]), self.strength_.mean())
         self.n_covered_ += 1
         return int(row[0])
@@ -773,11 +775,9 @@ class ClassifierSystem(BaseEstimator):
         """
         if self.mutespec_threshold is None:
             return None
-        parent = int(np.argmax(self._mutespec_var))
-        variance = self._mutespec_var[parent]
-        if variance <= 0.0:
-            return None
-        if variance < self.mutespec_threshold * self._reward_var.sum() / self._n_varied:
+        parent = int(self._mutespec_var.argmax())
+        variance = float(self._mutespec_var[parent])
+        if variance <= 0.0 or variance < self.mutespec_threshold * float(self._reward_var.sum()) / self._n_varied:
             return None
         care = self.care_[:, parent].copy()
         hashes = [(c, b) for c in (0, 1) for b in range(self.message_length) if not (int(care[c]) >> b) & 1]
