@@ -14,6 +14,7 @@ from rich.progress import Progress
 from rich.table import Table
 
 from shaping.experiments import table_4_2
+from shaping.reproductions import add_run_parser
 
 
 def _table_4_2(args: argparse.Namespace) -> int:
@@ -55,6 +56,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     table.add_argument("--test-cycles", type=int, default=1000, help="test cycles per run (book: 1000)")
     table.add_argument("--json", action="store_true", help="print one JSON object")
     table.set_defaults(func=_table_4_2)
+    add_run_parser(experiments)
 
 
 def main(argv: list[str] | None = None) -> int:

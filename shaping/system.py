@@ -25,7 +25,7 @@ import numpy as np
 from sklearn.base import BaseEstimator
 
 from shaping._params import Interval, Options, RandomState, validate
-from shaping.errors import MessageError, NotInitialised
+from shaping.errors import MessageError, NotInitialised, ParameterError
 from shaping.messages import EFFECTOR_TAG, INTERNAL_TAG, MessageList, condition_string, parse_action, parse_condition
 
 _EMPTY = np.zeros(0, dtype=np.int64)
@@ -265,7 +265,6 @@ class ClassifierSystem(BaseEstimator):
         self._mutespec_var = np.zeros(n)
         self._refresh(np.arange(n))
         self._posted: tuple[np.ndarray, list[list[int]], int] = (_EMPTY, [], 0)  # MLI and MLEFF for the next cycle
-        self._strength_sum: float | None = None  # sum of strengths, cached while no strength changes
         self.message_list_: MessageList | None = None
         self.match_set_: MatchSet | None = None
         self._pending: tuple | None = None
@@ -283,17 +282,17 @@ class ClassifierSystem(BaseEstimator):
         k, tag = self.message_length, self.tag_length
         name = type(self).__name__
         if tag >= k:
-            raise MessageError(f"{name}: tag_length={tag} must be below message_length={k}")
+            raise ParameterError(f"{name}: tag_length={tag} must be below message_length={k}")
         if tag + self.effector_length > k:
-            raise MessageError(f"{name}: tag_length + effector_length = {tag + self.effector_length} "
+            raise ParameterError(f"{name}: tag_length + effector_length = {tag + self.effector_length} "
                                f"exceeds message_length={k}")
         for field in ("internal_tag", "effector_tag"):
             if params[field] >= 1 << tag:
-                raise MessageError(f"{name}: {field}={params[field]} does not fit in tag_length={tag} bits")
+                raise ParameterError(f"{name}: {field}={params[field]} does not fit in tag_length={tag} bits")
         if self.internal_tag == self.effector_tag:
-            raise MessageError(f"{name}: internal_tag and effector_tag are both {self.effector_tag}")
+            raise ParameterError(f"{name}: internal_tag and effector_tag are both {self.effector_tag}")
         if 2 * self.ga_n_replaced > self.n_classifiers:
-            raise MessageError(f"{name}: ga_n_replaced={self.ga_n_replaced} must be at most "
+            raise ParameterError(f"{name}: ga_n_replaced={self.ga_n_replaced} must be at most "
                                f"n_classifiers // 2 = {self.n_classifiers // 2}")
 
     def _random_masks(self, count: int, p_one: float) -> np.ndarray:
@@ -354,7 +353,6 @@ class ClassifierSystem(BaseEstimator):
         self.action_[rows] = action
         self.strength_[rows] = strength
         self._refresh(rows)
-        self._strength_sum = None
         gone = set(rows.tolist())
         posters = self._posted[1]
         if any(gone.intersection(p) for p in posters):  # a replaced classifier can no longer be paid
@@ -415,10 +413,8 @@ class ClassifierSystem(BaseEstimator):
         """
         if self.inhibition_threshold is None:
             return None
-        total = self._strength_sum
-        if total is None:
-            total = self._strength_sum = float(self.strength_.sum())
-        return self.strength_ >= self.inhibition_threshold * total / self.n_classifiers
+        strength = self.strength_
+        return strength >= self.inhibition_threshold * float(strength.sum()) / self.n_classifiers
 
     def match(self, message_list: MessageList, active: np.ndarray | None = None) -> MatchSet:
         """Match every (active) classifier against every message in one vectorised expression.
@@ -529,7 +525,6 @@ class ClassifierSystem(BaseEstimator):
             self.reinforce(reinforcement, effector_winners)
             self.tax()
         self._posted = self._post(internal_winners, effector_winners)
-        self._strength_sum = None
         self.n_cycles_ += 1
         if reinforcement is not None:
             self._discover_rules()
@@ -646,10 +641,7 @@ class ClassifierSystem(BaseEstimator):
         (k = ``energy_window``); the window restarts after every GA call.
         """
         energy = self._energy
-        total = self._strength_sum
-        if total is None:
-            total = self._strength_sum = float(self.strength_.sum())
-        energy.append(total)
+        energy.append(float(self.strength_.sum()))
         if len(energy) > 2 * self.energy_window:
             del energy[0]
         return is_steady_state(energy, self.energy_window)

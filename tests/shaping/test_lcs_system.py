@@ -22,11 +22,11 @@ def test_bad_parameter_is_named_with_its_value(name, value):
 
 
 def test_inconsistent_parameters_are_refused():
-    with pytest.raises(MessageError, match="ga_n_replaced"):
+    with pytest.raises(ParameterError, match="ga_n_replaced"):
         ClassifierSystem(n_classifiers=10, ga_n_replaced=6).reset()
-    with pytest.raises(MessageError, match="effector_length"):
+    with pytest.raises(ParameterError, match="effector_length"):
         ClassifierSystem(message_length=6, effector_length=5).reset()
-    with pytest.raises(MessageError, match="internal_tag and effector_tag"):
+    with pytest.raises(ParameterError, match="internal_tag and effector_tag"):
         ClassifierSystem(internal_tag=2, effector_tag=2).reset()
 
 

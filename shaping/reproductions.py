@@ -1,0 +1,414 @@
+"""``hfa shaping run``: the Ch. 4-5 reproductions. Each writes a table (markdown + CSV) beside the
+book's figures and a learning-curve plot like Fig. 4.3, and returns its figures as one JSON-ready
+dict. Table 4.2 itself is :func:`shaping.experiments.table_4_2`; this module only tabulates it.
+
+Runs are independent seeded trials run in parallel by :func:`hfa.runner.run_trials` (run ``i`` gets
+seed ``seed + i``). ``scale`` multiplies every cycle count (1 = the defaults documented in
+``docs/shaping-reproduction.md``; the smoke tests use a small fraction).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence
+
+import numpy as np
+
+from hfa.runner import run_trials
+from shaping.architectures import Architecture, distributed_input, monolithic, three_level_switch, two_level_switch
+from shaping.policies import SteadyStateMonitor, holistic, modular
+from shaping.sessions import Session
+from shaping.trainers import ChaseEscapeTrainer, ChaseFeedEscapeTrainer, SearchTrainer
+from shaping.worlds import ChaseEscapeWorld, ChaseFeedEscapeWorld, SearchWorld
+
+LCS_PARAMS = {"effector_fraction": 1.0, "hash_probability": 0.1}
+"""ClassifierSystem settings of these experiments (see docs/shaping-reproduction.md): S-R tasks
+need no internal messages (L290), and conditions with few ``#`` do not latch onto the previous
+cycle's effector message, which froze switches into repeating their last choice."""
+JUDGE = "intention"
+"""Moves are judged against where the objects are when the mouse moves (see shaping.chase)."""
+CURVE_WINDOW = 250
+
+
+# ---------------------------------------------------------------------- output
+
+def _write(path: Path, text: str) -> None:
+    """Write atomically: temporary file, fsync, rename."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".")
+    with os.fdopen(fd, "w") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def _fmt(value: Any) -> str:
+    if value is None:
+        return "–"
+    if isinstance(value, float):
+        return f"{value:.3f}"
+    return str(value)
+
+
+def write_table(out_dir: Path, name: str, headers: Sequence[str], rows: Sequence[Sequence[Any]], notes: str = "") -> dict[str, str]:
+    """``name.md`` and ``name.csv`` in ``out_dir``; returns their paths."""
+    md = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+    md += ["| " + " | ".join(_fmt(v) for v in row) + " |" for row in rows]
+    buf = io.StringIO()
+    writer = csv.writer(buf)
+    writer.writerow(headers)
+    writer.writerows([[("" if v is None else v) for v in row] for row in rows])
+    _write(out_dir / f"{name}.md", "\n".join(md) + ("\n\n" + notes if notes else "") + "\n")
+    _write(out_dir / f"{name}.csv", buf.getvalue())
+    return {"markdown": str(out_dir / f"{name}.md"), "csv": str(out_dir / f"{name}.csv")}
+
+
+def plot_curves(path: Path, curves: Mapping[str, Sequence[float]], *, window: int, title: str,
+                ylabel: str = "P (moving window)") -> str:
+    """Mean learning curves, one line per condition, P per ``window`` cycles (like Fig. 4.3)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for label, curve in curves.items():
+        x = (np.arange(len(curve)) + 1) * window
+        ax.plot(x, curve, label=label)
+    ax.set_xlabel("cycles")
+    ax.set_ylabel(ylabel)
+    ax.set_ylim(0, 1)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".png")
+    os.close(fd)
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    os.replace(tmp, path)
+    return str(path)
+
+
+def windowed(correct: Sequence[bool], window: int) -> list[float]:
+    """P over consecutive windows of ``window`` cycles (a last partial window is dropped)."""
+    a = np.asarray(correct, dtype=float)
+    n = len(a) // window
+    return a[: n * window].reshape(n, window).mean(axis=1).tolist() if n else []
+
+
+def mean_curve(curves: Sequence[Sequence[float]]) -> list[float]:
+    n = min((len(c) for c in curves), default=0)
+    return np.mean([c[:n] for c in curves], axis=0).tolist() if n else []
+
+
+def _mean_sd(values: Sequence[float | None]) -> tuple[float | None, float | None]:
+    v = [x for x in values if x is not None]
+    if not v:
+        return None, None
+    return statistics.fmean(v), statistics.stdev(v) if len(v) > 1 else 0.0
+
+
+def _cycles(n: int, scale: float) -> int:
+    return max(1, int(round(n * scale)))
+
+
+# ---------------------------------------------------------------------- Chase/Escape (Table 4.5)
+
+CHASE_FIELDS = ["light_position", "light_far"]
+ESCAPE_FIELDS = ["lair_position", "lair_far", "predator_heard"]
+BOOK_TABLE_4_5 = {  # chasing, escaping, global (L364-L376)
+    "monolithic": (0.830, 0.744, 0.784),
+    "holistic-switch": (0.941, 0.919, 0.933),
+    "modular-switch-long": (0.980, 0.978, 0.984),
+    "modular-switch-short": (0.942, 0.920, 0.931),
+}
+TABLE_4_5_CYCLES = {"monolithic": 15000, "holistic-switch": 15000, "modular-switch-long": 5000, "modular-switch-short": 2000}
+"""The book's learning cycles (per phase for the modular conditions, L377)."""
+
+
+def chase_escape_trial(seed: int, *, condition: str, cycles: int, test_cycles: int) -> dict[str, Any]:
+    """One Table 4.5 run: learn under ``condition`` then a frozen test session."""
+    world = ChaseEscapeWorld()
+    if condition == "monolithic":
+        arch = Architecture(monolithic(list(world.sensor_widths)), sensors=world.sensor_widths, motor_bits=world.motor_bits,
+                            n_classifiers=300, lcs_params=LCS_PARAMS, random_state=seed)
+        policy = holistic(arch, cycles)
+    else:
+        arch = Architecture(two_level_switch({"chase": CHASE_FIELDS, "escape": ESCAPE_FIELDS}), sensors=world.sensor_widths,
+                            motor_bits=world.motor_bits, n_classifiers=100, lcs_params=LCS_PARAMS, random_state=seed)
+        policy = holistic(arch, cycles) if condition == "holistic-switch" else modular(arch, basic_cycles=cycles, switch_cycles=cycles)
+    session = Session(ChaseEscapeWorld, ChaseEscapeTrainer(judge=JUDGE), arch, seed=seed).train(policy)
+    return {"test": session.test(test_cycles).performance(), "curve": windowed(session.curve, CURVE_WINDOW),
+            "phases": session.phases}
+
+
+def table_4_5(*, runs: int = 8, seed: int = 0, scale: float = 1.0, out_dir: Path, progress: bool = True,
+              n_jobs: int = -1) -> dict[str, Any]:
+    """Chase/Escape: monolithic, holistic switch, modular switch long and short (Table 4.5)."""
+    results, curves, rows = {}, {}, []
+    test_cycles = _cycles(1000, scale)
+    for condition, cycles in TABLE_4_5_CYCLES.items():
+        trials = run_trials(chase_escape_trial, runs, seed=seed, n_jobs=n_jobs, progress=progress, description=condition,
+                            condition=condition, cycles=_cycles(cycles, scale), test_cycles=test_cycles)
+        figures = {}
+        for key in ("chase", "escape", "global"):
+            figures[key] = _mean_sd([t["test"].get(key) for t in trials])
+        results[condition] = {k: {"mean": m, "sd": s} for k, (m, s) in figures.items()}
+        results[condition]["learning_cycles"] = sum(p["cycles"] for p in trials[0]["phases"])
+        curves[condition] = mean_curve([t["curve"] for t in trials])
+        book = BOOK_TABLE_4_5[condition]
+        rows.append([condition, results[condition]["learning_cycles"], *(x for k in ("chase", "escape", "global")
+                     for x in (figures[k][0], figures[k][1], book[("chase", "escape", "global").index(k)]))])
+    headers = ["architecture", "learning cycles", "chasing", "sd", "book", "escaping", "sd", "book", "global", "sd", "book"]
+    files = write_table(out_dir, "table-4.5", headers, rows, f"Test session of {test_cycles} cycles, mean over {runs} runs.")
+    files["plot"] = plot_curves(out_dir / "table-4.5.png", curves, window=CURVE_WINDOW,
+                                title="Chase/Escape learning (modular: phases in sequence)")
+    g = {c: results[c]["global"]["mean"] for c in results}
+    ordering = g["modular-switch-long"] > g["holistic-switch"] > g["monolithic"] and g["modular-switch-short"] > g["monolithic"]
+    return {"experiment": "table-4.5", "runs": runs, "seed": seed, "scale": scale, "results": results,
+            "ordering_as_book": bool(ordering), "files": files}
+
+
+# ---------------------------------------------------------------------- Chase/Feed/Escape (§4.4)
+
+CFE_GROUPS = [["light_eyes"], ["food_eyes"], ["predator_eyes"]]
+BOOK_CFE = {"monolithic": 0.72, "distributed-input": 0.86, "two-level-switch-modular": 0.84}
+CFE_CYCLES = 30000
+"""Learning cycles of the monolithic conditions (the book: 80,000, L390, L398)."""
+
+
+def cfe_trial(seed: int, *, condition: str, cycles: int, test_cycles: int) -> dict[str, Any]:
+    world = ChaseFeedEscapeWorld()
+    common = dict(sensors=world.sensor_widths, motor_bits=world.motor_bits, lcs_params=LCS_PARAMS, random_state=seed)
+    if condition == "monolithic":
+        arch = Architecture(monolithic([g[0] for g in CFE_GROUPS]), n_classifiers=300, **common)
+        policy = holistic(arch, cycles)
+    elif condition == "distributed-input":
+        arch = Architecture(distributed_input(CFE_GROUPS), n_classifiers=300, **common)
+        policy = holistic(arch, cycles)
+    else:  # the book's phases 0-33k, 33k-48k, 48k+ (L408), each ended by the steady-state monitor
+        arch = Architecture(two_level_switch({"chase": CFE_GROUPS[0], "feed": CFE_GROUPS[1], "escape": CFE_GROUPS[2]}),
+                            n_classifiers=100, **common)
+        third = max(1, cycles // 6)
+        policy = modular(arch, basic_cycles=third, switch_cycles=third, final_cycles=third,
+                         until_steady=SteadyStateMonitor(window=max(1, third // 5), tolerance=0.01))
+    session = Session(ChaseFeedEscapeWorld, ChaseFeedEscapeTrainer(judge=JUDGE), arch, seed=seed).train(policy)
+    tail = session.curve[-max(1, len(session.curve) // 6):]
+    return {"test": session.test(test_cycles).performance(), "learning_tail": float(np.mean(tail)),
+            "curve": windowed(session.curve, 4 * CURVE_WINDOW), "phases": session.phases}
+
+
+def cfe(*, runs: int = 4, seed: int = 0, scale: float = 1.0, out_dir: Path, progress: bool = True, n_jobs: int = -1) -> dict[str, Any]:
+    """Chase/Feed/Escape: monolithic vs monolithic with distributed input (plus the modular two-level switch)."""
+    results, curves, rows = {}, {}, []
+    test_cycles = _cycles(1000, scale)
+    for condition in BOOK_CFE:
+        trials = run_trials(cfe_trial, runs, seed=seed, n_jobs=n_jobs, progress=progress, description=condition,
+                            condition=condition, cycles=_cycles(CFE_CYCLES, scale), test_cycles=test_cycles)
+        r = {k: _mean_sd([t["test"].get(k) for t in trials]) for k in ("chase", "feed", "escape", "global")}
+        results[condition] = {k: {"mean": m, "sd": s} for k, (m, s) in r.items()}
+        results[condition]["learning_tail"] = _mean_sd([t["learning_tail"] for t in trials])[0]
+        results[condition]["learning_cycles"] = statistics.fmean(sum(p["cycles"] for p in t["phases"]) for t in trials)
+        curves[condition] = mean_curve([t["curve"] for t in trials])
+        rows.append([condition, results[condition]["learning_cycles"], r["chase"][0], r["feed"][0], r["escape"][0],
+                     r["global"][0], r["global"][1], results[condition]["learning_tail"], BOOK_CFE[condition]])
+    headers = ["architecture", "learning cycles", "chase", "feed", "escape", "global (test)", "sd", "global (end of learning)", "book global"]
+    files = write_table(out_dir, "cfe", headers, rows, f"Test session of {test_cycles} cycles, mean over {runs} runs. "
+                        "Book: global P after 80,000 cycles (L390, L398, L408).")
+    files["plot"] = plot_curves(out_dir / "cfe.png", curves, window=4 * CURVE_WINDOW, title="Chase/Feed/Escape learning")
+    g = {c: results[c]["global"]["mean"] for c in results}
+    return {"experiment": "cfe", "runs": runs, "seed": seed, "scale": scale, "results": results,
+            "ordering_as_book": bool(g["distributed-input"] > g["monolithic"]), "files": files}
+
+
+# ---------------------------------------------------------------------- sonar granularity (Table 5.1)
+
+GRANULARITIES = (2, 4, 8, 16, 32, 64, 128, 256)
+BOOK_TABLE_5_1 = {2: 0.456, 4: 0.926, 64: 0.770}  # simulated robot, P after 5,000 cycles (L567-L579)
+SEARCH_CYCLES = 5000
+
+
+def search_trial(seed: int, *, granularity: int | None, cycles: int) -> dict[str, Any]:
+    """One learning session of the Search task; ``granularity=None`` is the random controller."""
+    world = SearchWorld(granularity=granularity or 4)
+    program = SearchTrainer(judge=JUDGE)
+    world.reset(seed=seed)
+    if granularity is None:
+        rng = np.random.default_rng(seed)
+        correct = [program.judge_move(world.execute(int(rng.integers(16)))).correct for _ in range(cycles)]
+    else:
+        arch = Architecture(monolithic(["sonar_level"]), sensors=world.sensor_widths, motor_bits=world.motor_bits,
+                            n_classifiers=300, lcs_params=LCS_PARAMS, random_state=seed)
+        session = Session(lambda: SearchWorld(granularity=granularity), program, arch, seed=seed).train(holistic(arch, cycles))
+        correct = session.curve
+    return {"P": float(np.mean(correct)), "curve": windowed(correct, CURVE_WINDOW)}
+
+
+def table_5_1(*, runs: int = 5, seed: int = 0, scale: float = 1.0, out_dir: Path, progress: bool = True, n_jobs: int = -1) -> dict[str, Any]:
+    """The sonar-granularity sweep (Table 5.1, simulated column; Fig. 4.21)."""
+    results, curves, rows = {}, {}, []
+    cycles = _cycles(SEARCH_CYCLES, scale)
+    for g in (*GRANULARITIES, None):
+        label = "random" if g is None else str(g)
+        trials = run_trials(search_trial, runs, seed=seed, n_jobs=n_jobs, progress=progress, description=f"granularity {label}",
+                            granularity=g, cycles=cycles)
+        m, s = _mean_sd([t["P"] for t in trials])
+        results[label] = {"mean": m, "sd": s}
+        curves[label] = mean_curve([t["curve"] for t in trials])
+        rows.append([label, m, s, BOOK_TABLE_5_1.get(g)])
+    files = write_table(out_dir, "table-5.1", ["granularity", "P", "sd", "book (simulated)"], rows,
+                        f"P = correct moves / moves over a learning session of {cycles} cycles, mean over {runs} runs.")
+    files["plot"] = plot_curves(out_dir / "table-5.1.png", curves, window=CURVE_WINDOW, title="Search with sonar granularity")
+    learned = {g: results[str(g)]["mean"] for g in GRANULARITIES}
+    best = max(learned, key=learned.get)
+    return {"experiment": "table-5.1", "runs": runs, "seed": seed, "scale": scale, "cycles": cycles, "results": results,
+            "best_granularity": best, "ordering_as_book": best == 4 and learned[2] > results["random"]["mean"], "files": files}
+
+
+# ---------------------------------------------------------------------- ICS operators (Tables 4.3, 4.4, mutespec)
+
+ICS_CYCLES = 10000
+ICS_VARIANTS = {
+    "LCS0": {"ga_trigger": "period"},
+    "LCS0+energy": {"ga_trigger": "energy"},
+    "LCS0+energy+mutespec": {"ga_trigger": "energy", "mutespec_threshold": 1.25},
+    "LCS0+inhibition": {"ga_trigger": "period", "inhibition_threshold": 0.3},
+}
+BOOK_TABLE_4_4 = {"max_P": (0.85, 0.95), "cycles_to_0.67": (3112, 1797), "s_per_cycle": (0.75, 0.39)}
+
+
+def chase_lcs_trial(seed: int, *, variant: str, cycles: int) -> dict[str, Any]:
+    """The Chase task (shaping.chase) learned by one LCS0/ICS variant, with timing and GA calls."""
+    from shaping.chase import ChaseTrainer, ChaseWorld
+    from shaping.system import ClassifierSystem
+
+    world, trainer = ChaseWorld(random_state=seed), ChaseTrainer()
+    lcs = ClassifierSystem.lcs0(**LCS_PARAMS, **ICS_VARIANTS[variant], random_state=seed).reset()
+    message = world.reset(seed=seed)
+    correct = np.zeros(cycles, dtype=bool)
+    start = time.perf_counter()
+    for t in range(cycles):
+        action = lcs.act(message)
+        reinforcement = trainer.cycle(world, action)
+        lcs.learn(reinforcement)
+        correct[t] = reinforcement > 0
+        message = world.sense()
+    elapsed = time.perf_counter() - start
+    cumulative = np.cumsum(correct) / np.arange(1, cycles + 1)
+    reach = np.flatnonzero(cumulative[100:] >= 0.67)
+    ga = lcs.ga_cycles_
+    at_100 = ga[99] if len(ga) >= 100 else None
+    return {"P": float(correct.mean()), "max_P": float(cumulative[100:].max()) if cycles > 100 else float(cumulative.max()),
+            "cycles_to_0.67": int(reach[0] + 101) if reach.size else None, "cycles_per_s": cycles / elapsed,
+            "ga_calls": len(ga), "NGA": float(np.mean(np.diff([0, *ga]))) if ga else None,
+            "P_at_100_GA": float(cumulative[at_100 - 1]) if at_100 else None,
+            "curve": windowed(correct, CURVE_WINDOW)}
+
+
+def ics(*, runs: int = 10, seed: int = 0, scale: float = 1.0, out_dir: Path, progress: bool = True, n_jobs: int = -1) -> dict[str, Any]:
+    """The ICS operators on Chase: the energy trigger (Table 4.3), mutespec, and Table 4.4 in cycles."""
+    cycles = _cycles(ICS_CYCLES, scale)
+    results, curves = {}, {}
+    for variant in ICS_VARIANTS:
+        trials = run_trials(chase_lcs_trial, runs, seed=seed, n_jobs=n_jobs, progress=progress, description=variant,
+                            variant=variant, cycles=cycles)
+        results[variant] = {k: _mean_sd([t[k] for t in trials])[0] for k in
+                            ("P", "max_P", "cycles_to_0.67", "cycles_per_s", "ga_calls", "NGA", "P_at_100_GA")}
+        results[variant]["never_reached_0.67"] = sum(t["cycles_to_0.67"] is None for t in trials)
+        curves[variant] = mean_curve([t["curve"] for t in trials])
+    base, dyn = results["LCS0"], results["LCS0+inhibition"]
+    rows_44 = [["max P achieved", base["max_P"], dyn["max_P"], *BOOK_TABLE_4_4["max_P"]],
+               ["cycles to reach P = 0.67", base["cycles_to_0.67"], dyn["cycles_to_0.67"], *BOOK_TABLE_4_4["cycles_to_0.67"]],
+               ["cycles per second", base["cycles_per_s"], dyn["cycles_per_s"], 1 / 0.75, 1 / 0.39],
+               ["cycle-time ratio dynamic/LCS0", 1.0, base["cycles_per_s"] / dyn["cycles_per_s"], 1.0, 0.39 / 0.75]]
+    files = {"table-4.4": write_table(out_dir, "table-4.4", ["measure", "LCS0", "LCS0 + dynamic", "book LCS0", "book dynamic"], rows_44,
+                                      f"{cycles} cycles per run, mean over {runs} runs; book: 10,000 cycles, 10 runs.")}
+    rows_43 = [[v, results[v]["P"], results[v]["NGA"], results[v]["ga_calls"], results[v]["P_at_100_GA"]] for v in
+               ("LCS0", "LCS0+energy", "LCS0+energy+mutespec")]
+    files["table-4.3"] = write_table(out_dir, "table-4.3", ["variant", "P (learning)", "NGA (cycles between GA calls)", "GA calls",
+                                                            "P at the 100th GA call"], rows_43,
+                                     "Book: energy raises P and shortens NGA (values lost); mutespec 0.94 vs 0.85 after 100 GA calls.")
+    files["plot"] = plot_curves(out_dir / "ics.png", curves, window=CURVE_WINDOW, title="Chase: LCS0 and the ICS operators")
+    return {"experiment": "ics", "runs": runs, "seed": seed, "scale": scale, "cycles": cycles, "results": results, "files": files}
+
+
+# ---------------------------------------------------------------------- Table 4.2 (shaping.experiments)
+
+def table_4_2(*, runs: int = 20, seed: int = 0, scale: float = 1.0, out_dir: Path, progress: bool = True,
+              n_jobs: int = -1) -> dict[str, Any]:
+    """Table 4.2 as :func:`shaping.experiments.table_4_2` computes it, written as a table."""
+    from shaping import experiments
+
+    figures = experiments.table_4_2(n_runs=max(2, runs), seed=seed, n_learning_cycles=_cycles(1000, scale),
+                                    n_test_cycles=_cycles(1000, scale))
+    rows = [[r["message_list_length"], r["rewards_and_punishments_mean"], r["rewards_and_punishments_sd"],
+             r["book"]["rewards_and_punishments"][0], r["only_rewards_mean"], r["only_rewards_sd"],
+             r["book"]["only_rewards"][0], r["mann_whitney_p"]] for r in figures["rows"]]
+    figures["files"] = write_table(out_dir, "table-4.2", ["ML", "rewards & punishments", "sd", "book", "only rewards", "sd",
+                                                         "book", "Mann-Whitney p"], rows)
+    means = [r["rewards_and_punishments_mean"] for r in figures["rows"]]
+    figures["ordering_as_book"] = bool(all(r["rewards_and_punishments_mean"] > r["only_rewards_mean"] for r in figures["rows"])
+                                       and means[0] == max(means))
+    return figures
+
+
+EXPERIMENTS: dict[str, Callable[..., dict[str, Any]]] = {
+    "table-4.2": table_4_2,
+    "ics": ics,
+    "table-4.5": table_4_5,
+    "cfe": cfe,
+    "table-5.1": table_5_1,
+}
+"""Experiments run by ``hfa shaping run NAME``."""
+
+
+def save_results(out_dir: Path, figures: Mapping[str, Any]) -> str:
+    path = out_dir / f"{figures['experiment']}.json"
+    _write(path, json.dumps(figures, indent=2, default=float) + "\n")
+    return str(path)
+
+
+def _run(args: Any) -> int:
+    for bad, message in ((args.runs is not None and args.runs < 1, f"--runs must be >= 1, got {args.runs}"),
+                         (not args.scale > 0, f"--scale must be > 0, got {args.scale}")):
+        if bad:
+            print(f"hfa shaping run: {message}", file=sys.stderr)
+            return 2
+    out_dir = Path(args.out) / args.name
+    figures = EXPERIMENTS[args.name](**({} if args.runs is None else {"runs": args.runs}), seed=args.seed, scale=args.scale,
+                                     out_dir=out_dir, progress=not args.json, n_jobs=args.jobs)
+    figures["files"]["json"] = save_results(out_dir, figures)
+    if args.json:
+        print(json.dumps(figures, default=float))
+    else:
+        for name in ("markdown",):
+            for f in (figures["files"], *(v for v in figures["files"].values() if isinstance(v, dict))):
+                if name in f:
+                    print(Path(f[name]).read_text())
+        print(f"written to {out_dir}")
+    return 0
+
+
+def add_run_parser(subparsers: Any) -> None:
+    """Add ``run EXPERIMENT`` to ``hfa shaping``."""
+    p = subparsers.add_parser("run", help="run a reproduction: " + ", ".join(EXPERIMENTS))
+    p.add_argument("name", metavar="EXPERIMENT", choices=list(EXPERIMENTS), help="one of " + ", ".join(EXPERIMENTS))
+    p.add_argument("--runs", type=int, default=None, help="independent runs per condition (default: per experiment)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the first run; run i uses seed + i")
+    p.add_argument("--scale", type=float, default=1.0, help="multiply every cycle count (1: the documented defaults)")
+    p.add_argument("--jobs", type=int, default=-1, help="worker processes (-1: one per core)")
+    p.add_argument("--out", default="shaping-results", help="directory the tables, plots and JSON go to")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_run)
