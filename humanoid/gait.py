@@ -50,7 +50,7 @@ class GaitParams:
     """Turn of a sole relative to the hips during one ground phase (positive: the robot turns left)."""
     ramp_s: float = 0.4
     """Time for the amplitude, step length or turn to go from zero to full."""
-    gyro_roll_gain: float = 0.0
+    gyro_roll_gain: float = 0.03
     """Ankle-roll target offset per torso roll rate (rad per rad/s): damps rocking."""
     gyro_pitch_gain: float = 0.0
     """Ankle-pitch target offset per torso pitch rate (rad per rad/s)."""

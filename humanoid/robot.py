@@ -21,6 +21,9 @@ and gravity; the world must call ``p.stepSimulation`` once after every :meth:`Ro
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
 from typing import Mapping
 
 import numpy as np
@@ -52,11 +55,28 @@ def _pybullet():
     return pybullet
 
 
+@contextlib.contextmanager
+def _stdout_silenced():
+    """Keep the C library's banner off stdout, which belongs to the commands' JSON."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as devnull:
+            os.dup2(devnull.fileno(), 1)
+            yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
 def configure_physics(client_id: int) -> None:
     """Timestep, solver iterations and gravity the robot model is tuned for."""
     p = _pybullet()
-    p.setPhysicsEngineParameter(fixedTimeStep=PHYSICS_DT, numSolverIterations=SOLVER_ITERATIONS,
-                                physicsClientId=client_id)
+    # The MLCP/PGS solver converges on the stiff servo motors where the default sequential-impulse one
+    # (at the same iterations) leaves the ankles visibly soft.
+    with _stdout_silenced():
+        p.setPhysicsEngineParameter(fixedTimeStep=PHYSICS_DT, numSolverIterations=SOLVER_ITERATIONS,
+                                    constraintSolverType=p.CONSTRAINT_SOLVER_LCP_PGS, physicsClientId=client_id)
     p.setGravity(0.0, 0.0, -9.81, physicsClientId=client_id)
 
 
