@@ -1,0 +1,165 @@
+"""``hfa bench sim``: speed of the simulated KHR-3HV and what its gait achieves.
+
+Figures (medians over ``repeats``; each repeat uses its own seed with servo and IMU noise on):
+
+- ``rtf_physics``: simulated / wall seconds of the physics alone (servo motors latched, robot
+  standing), the baseline for ``rtf_gait``: physics plus the robot's side (gait, link, servos, IMU)
+  while walking and turning.
+- ``forward_speed_m_s``, ``lateral_drift_m_per_2m``: walking straight until 2 m are covered.
+- ``turn_rate_deg_s``: the slower of turning left and turning right, steady state.
+- ``soak_falls``: falls (detected by the IMU, robot reset where it fell) in ``soak_s`` simulated
+  seconds of random commands held 0.5-5 s, summed over the repeats.
+- ``rtf_vision`` and its companions come from :func:`benchmarks.sim_vision.rtf_vision`.
+
+:func:`real_time_factor` times any number of simulated seconds with a per-step callback, for
+other stacks (e.g. vision) to measure the same way.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+from typing import Callable
+
+import numpy as np
+import pybullet as p
+from tqdm import tqdm
+
+from hfa.world import Motion
+from humanoid.robot import Robot
+
+SOAK_S = 600.0
+WALK_LIMIT_S = 40.0
+TURN_S = 8.0
+SETTLE_S = 2.0
+
+
+def robot_on_plane(seed: int | None, *, servo_noise: bool = True) -> tuple[int, Robot]:
+    """A fresh headless client with a ground plane and a standing robot."""
+    client = p.connect(p.DIRECT)
+    p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client), physicsClientId=client)
+    return client, Robot(client, seed=seed, servo_noise=servo_noise)
+
+
+def real_time_factor(client: int, robot: Robot, sim_s: float, per_step: Callable[[int], None] | None = None,
+                     *, robot_side: bool = True) -> float:
+    """Run ``sim_s`` simulated seconds and return simulated / wall seconds.
+
+    Each step calls ``per_step(step_index)`` (if given), then ``robot.step()`` (unless
+    ``robot_side`` is False), then ``p.stepSimulation``.
+    """
+    n_steps = round(sim_s / robot.physics_dt)
+    t0 = time.perf_counter()
+    for i in range(n_steps):
+        if per_step is not None:
+            per_step(i)
+        if robot_side:
+            robot.step()
+        p.stepSimulation(physicsClientId=client)
+    return n_steps * robot.physics_dt / (time.perf_counter() - t0)
+
+
+def _switcher(robot: Robot, seed: int) -> Callable[[int], None]:
+    """A per-step callback commanding a random motion every 0.5-5 s; counts falls and resets."""
+    rng = np.random.default_rng(seed)
+    state = {"next_s": 0.0, "falls": 0}
+
+    def per_step(i: int) -> None:
+        t = i * robot.physics_dt
+        if t >= state["next_s"]:
+            robot.locomote(list(Motion)[rng.integers(len(Motion))])
+            state["next_s"] = t + rng.uniform(0.5, 5.0)
+        if robot.fallen():
+            state["falls"] += 1
+            robot.reset_pose(*robot.base_pose())
+
+    per_step.state = state
+    return per_step
+
+
+def _walk(seed: int) -> tuple[float, float]:
+    """Forward speed and lateral drift (scaled to 2 m) of a straight walk from a standstill."""
+    client, robot = robot_on_plane(seed)
+    try:
+        robot.locomote(Motion.FORWARD)
+        real_time_factor(client, robot, SETTLE_S)
+        x0, y0, _ = robot.base_pose()
+        t = 0.0
+        while t < WALK_LIMIT_S:
+            real_time_factor(client, robot, 0.5)
+            t += 0.5
+            x, y, _ = robot.base_pose()
+            if math.hypot(x, y) >= 2.0 or robot.fallen():
+                break
+        # Heading at the start is +x; drift is the sideways offset from the start line.
+        distance = x - x0
+        return distance / t, abs(y) * 2.0 / max(math.hypot(x, y), 1e-9)
+    finally:
+        p.disconnect(client)
+
+
+def _turn_rate_deg_s(seed: int, motion: Motion) -> float:
+    client, robot = robot_on_plane(seed)
+    try:
+        robot.locomote(motion)
+        real_time_factor(client, robot, SETTLE_S)
+        yaws = [robot.base_pose()[2]]
+        for _ in range(int(TURN_S / 0.5)):
+            real_time_factor(client, robot, 0.5)
+            yaws.append(robot.base_pose()[2])
+        return abs(math.degrees(np.unwrap(yaws)[-1] - yaws[0])) / TURN_S
+    finally:
+        p.disconnect(client)
+
+
+def _rtfs(seed: int) -> tuple[float, float]:
+    client, robot = robot_on_plane(seed)
+    try:
+        real_time_factor(client, robot, 0.5)
+        physics = real_time_factor(client, robot, 5.0, robot_side=False)
+        robot.reset_pose(0, 0, 0)
+        gait = real_time_factor(client, robot, 10.0, _switcher(robot, seed))
+        return physics, gait
+    finally:
+        p.disconnect(client)
+
+
+def _soak(seed: int) -> int:
+    client, robot = robot_on_plane(seed)
+    try:
+        switcher = _switcher(robot, seed)
+        real_time_factor(client, robot, SOAK_S, switcher)
+        return switcher.state["falls"]
+    finally:
+        p.disconnect(client)
+
+
+def run(*, repeats: int = 5, progress: bool = True) -> dict:
+    """The body figures for docs/humanoid.md, then the vision-stack real-time factor."""
+    rows = []
+    for k in tqdm(range(repeats), desc="sim", disable=not progress):
+        physics, gait = _rtfs(k)
+        speed, drift = _walk(k)
+        turn = min(_turn_rate_deg_s(k, Motion.LEFT), _turn_rate_deg_s(k, Motion.RIGHT))
+        rows.append({"rtf_physics": physics, "rtf_gait": gait, "forward_speed_m_s": speed,
+                     "lateral_drift_m_per_2m": drift, "turn_rate_deg_s": turn, "falls": _soak(k)})
+
+    def median(key: str) -> float:
+        return statistics.median(r[key] for r in rows)
+
+    out = {
+        "rtf_physics": round(median("rtf_physics"), 1),
+        "rtf_gait": round(median("rtf_gait"), 1),
+        "rtf_gait_to_physics_ratio": round(median("rtf_gait") / median("rtf_physics"), 3),
+        "forward_speed_m_s": round(median("forward_speed_m_s"), 4),
+        "lateral_drift_m_per_2m": round(median("lateral_drift_m_per_2m"), 3),
+        "turn_rate_deg_s": round(median("turn_rate_deg_s"), 1),
+        "soak_falls": int(sum(r["falls"] for r in rows)),
+        "soak_s": SOAK_S * repeats,
+        "physics_dt_s": Robot.physics_dt,
+    }
+    from benchmarks.sim_vision import rtf_vision
+
+    out.update(rtf_vision(repeats=repeats, progress=progress))
+    return out
