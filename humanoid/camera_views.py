@@ -8,10 +8,12 @@ imported only when the command runs, so ``hfa`` itself starts without it.
 from __future__ import annotations
 
 import argparse
+import io
 import os
 import sys
-import tempfile
 from pathlib import Path
+
+from hfa.files import write_atomic
 
 VIEW_WIDTH_PX = 320
 
@@ -48,21 +50,12 @@ def write_views(world, out_path: str | os.PathLike, *, caption: str = "") -> Pat
     features = world.observe()
     fig.suptitle(caption + "features: " + ", ".join(f"{k}={v:.0f}" if isinstance(v, float) else f"{k}={v}" for k, v in features.items()), fontsize=10)
     fig.tight_layout()
-    out = Path(out_path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=out.name, suffix=".tmp.png")
+    buffer = io.BytesIO()
     try:
-        with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format="png", dpi=100)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, out)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+        fig.savefig(buffer, format="png", dpi=100)
     finally:
         plt.close(fig)
-    return out
+    return write_atomic(out_path, buffer.getvalue())
 
 
 def _run(args: argparse.Namespace) -> int:
