@@ -11,6 +11,8 @@ and a *value* (the bits at those positions), so a condition matches message ``m`
 
 from __future__ import annotations
 
+from typing import Sequence
+
 import numpy as np
 
 from shaping.errors import MessageError
@@ -82,34 +84,45 @@ class MessageList:
     The messages posted at the previous cycle are kept once per distinct value, each with the
     classifiers that posted it: matching needs each value once, the bucket brigade needs the posters.
 
-    Attributes:
+    Args:
         environment: MLENV, the sensor messages of this cycle.
         posted: The distinct messages posted at the previous cycle; the first ``n_internal`` form
             MLI (internal messages), the rest MLEFF (the messages that selected the last action).
         posters: ``posters[j]`` lists the classifiers that posted ``posted[j]``.
         n_internal: How many of ``posted`` belong to MLI.
+
+    Attributes:
+        values: Every message to match, as one int64 array: MLENV, then MLI, then MLEFF.
     """
 
-    __slots__ = ("environment", "posted", "posters", "n_internal", "values")
+    __slots__ = ("values", "n_environment", "posters", "n_internal")
 
-    def __init__(self, environment: np.ndarray, posted: np.ndarray, posters: list[list[int]],
+    def __init__(self, environment: Sequence[int], posted: Sequence[int], posters: list[list[int]],
                  n_internal: int) -> None:
-        self.environment = environment
-        self.posted = posted
+        self.values = np.array([*environment, *posted], dtype=np.int64)
+        self.n_environment = len(environment)
         self.posters = posters
         self.n_internal = n_internal
-        self.values = np.concatenate((environment, posted)) if len(posted) else environment
-        """Every message to match: MLENV first, then MLI, then MLEFF."""
+
+    @property
+    def environment(self) -> np.ndarray:
+        """MLENV: the sensor messages of this cycle."""
+        return self.values[: self.n_environment]
+
+    @property
+    def posted(self) -> np.ndarray:
+        """The distinct messages posted at the previous cycle (MLI, then MLEFF)."""
+        return self.values[self.n_environment:]
 
     @property
     def internal(self) -> np.ndarray:
         """MLI: the distinct internal messages posted at the previous cycle."""
-        return self.posted[: self.n_internal]
+        return self.values[self.n_environment : self.n_environment + self.n_internal]
 
     @property
     def effector(self) -> np.ndarray:
         """MLEFF: the distinct messages that selected the previous action."""
-        return self.posted[self.n_internal:]
+        return self.values[self.n_environment + self.n_internal:]
 
     def __len__(self) -> int:
         return len(self.values)

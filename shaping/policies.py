@@ -71,6 +71,9 @@ class Phase:
             basic module drives its own copy of the world, one after the other).
         cycles: Length of the phase (per module when ``drive="alone"``); the cap with a monitor.
         until_steady: End the phase early when performance is steady.
+        credit: Under global reinforcement, ``"chain"`` rewards the modules on the executed
+            chain only (notes C.2 #16); ``"all"`` gives it to every learning module, as L207
+            words holistic shaping.
     """
 
     name: str
@@ -79,8 +82,11 @@ class Phase:
     drive: str
     cycles: int
     until_steady: SteadyStateMonitor | None = None
+    credit: str = "chain"
 
     def __post_init__(self) -> None:
+        if self.credit not in ("chain", "all"):
+            raise ValueError(f"phase {self.name!r}: credit={self.credit!r} must be 'chain' or 'all'")
         if self.reinforcement not in ("global", "own"):
             raise ValueError(f"phase {self.name!r}: reinforcement={self.reinforcement!r} must be 'global' or 'own'")
         if self.drive not in ("architecture", "alone"):
@@ -91,9 +97,10 @@ class Phase:
             raise ValueError(f"phase {self.name!r}: no module learns")
 
 
-def holistic(architecture: Architecture, cycles: int, *, until_steady: SteadyStateMonitor | None = None) -> tuple[Phase, ...]:
+def holistic(architecture: Architecture, cycles: int, *, until_steady: SteadyStateMonitor | None = None,
+             credit: str = "chain") -> tuple[Phase, ...]:
     """Every module learns at once from the global reinforcement (L207)."""
-    return (Phase("holistic", tuple(architecture.order), "global", "architecture", cycles, until_steady),)
+    return (Phase("holistic", tuple(architecture.order), "global", "architecture", cycles, until_steady, credit),)
 
 
 def modular(architecture: Architecture, *, basic_cycles: int, switch_cycles: int, final_cycles: int = 0,

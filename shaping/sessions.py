@@ -172,7 +172,7 @@ class Session:
             correct = verdict is not None and verdict.correct
             if phase.reinforcement == "global":
                 r = None if verdict is None else program.reinforcement(verdict.correct)
-                reinforcement = {n: r for n in decision.chain}
+                reinforcement = {n: r for n in (decision.chain if phase.credit == "chain" else phase.learning)}
             else:
                 on_chain = set(decision.chain)
                 reinforcement = {n: self.own_reinforcement(n, decision, move) for n in phase.learning

@@ -29,6 +29,7 @@ from shaping.errors import MessageError, NotInitialised, ParameterError
 from shaping.messages import EFFECTOR_TAG, INTERNAL_TAG, MessageList, condition_string, parse_action, parse_condition
 
 _EMPTY = np.zeros(0, dtype=np.int64)
+_TABLE_MAX_LENGTH = 10  # up to this message length, the match of every possible message is tabulated
 _WEIGHT_FLOOR = 1e-6  # selection weight of a classifier whose bid is <= 0 (§2.3, proposed)
 
 
@@ -263,8 +264,12 @@ class ClassifierSystem(BaseEstimator):
         self._n_varied = 0  # classifiers with two or more rewards
         self._reward_var = np.zeros(n)
         self._mutespec_var = np.zeros(n)
+        self._match_table: np.ndarray | None = None
+        if k <= _TABLE_MAX_LENGTH:
+            self._every_message = np.arange(1 << k, dtype=np.int64)[:, None]
+            self._match_table = (self._every_message & self._care) == self._value
         self._refresh(np.arange(n))
-        self._posted: tuple[np.ndarray, list[list[int]], int] = (_EMPTY, [], 0)  # MLI and MLEFF for the next cycle
+        self._posted: tuple[list[int], list[list[int]], int] = ([], [], 0)  # MLI and MLEFF for the next cycle
         self.message_list_: MessageList | None = None
         self.match_set_: MatchSet | None = None
         self._pending: tuple | None = None
@@ -352,6 +357,9 @@ class ClassifierSystem(BaseEstimator):
         self.value_[:, rows] = value & care
         self.action_[rows] = action
         self.strength_[rows] = strength
+        if self._match_table is not None:
+            columns = np.concatenate((rows, rows + self.n_classifiers))
+            self._match_table[:, columns] = (self._every_message & self._care[columns]) == self._value[columns]
         self._refresh(rows)
         gone = set(rows.tolist())
         posters = self._posted[1]
@@ -378,9 +386,8 @@ class ClassifierSystem(BaseEstimator):
             self.reset()
         if self._pending is not None:
             raise MessageError(f"{type(self).__name__}.act: the previous cycle was not closed by learn()")
-        environment = self._environment_messages(messages)
         posted, posters, n_internal = self._posted
-        message_list = MessageList(environment, posted, posters, n_internal)
+        message_list = MessageList(self._environment_messages(messages), posted, posters, n_internal)
         active = self.inhibition()
         match_set = self.match(message_list, active)
         if not self._matched_by_environment(match_set, active):
@@ -393,17 +400,17 @@ class ClassifierSystem(BaseEstimator):
         self._pending = (match_set, effector_winners, internal_winners)
         return action
 
-    def _environment_messages(self, messages: int | Sequence[int] | np.ndarray) -> np.ndarray:
+    def _environment_messages(self, messages: int | Sequence[int] | np.ndarray) -> list[int]:
+        """The environment messages as a list of ints, checked to be k-bit integers."""
         if type(messages) is int:
-            if not 0 <= messages <= self._full:
-                raise MessageError(f"act: message {messages} must be a {self.message_length}-bit integer")
-            return np.array([messages], dtype=np.int64)
-        values = np.atleast_1d(np.asarray(messages))
-        if values.ndim != 1 or values.size == 0 or values.dtype.kind not in "iu":
-            raise MessageError(f"act: messages must be one or more integers, got {messages!r}")
-        values = values.astype(np.int64, copy=False)
-        if values.min() < 0 or values.max() > self._full:
-            raise MessageError(f"act: messages {values.tolist()} must be {self.message_length}-bit integers")
+            values = [messages]
+        else:
+            array = np.atleast_1d(np.asarray(messages))
+            if array.ndim != 1 or array.size == 0 or array.dtype.kind not in "iu":
+                raise MessageError(f"act: messages must be one or more integers, got {messages!r}")
+            values = array.tolist()
+        if min(values) < 0 or max(values) > self._full:
+            raise MessageError(f"act: messages {values} must be {self.message_length}-bit integers")
         return values
 
     def inhibition(self) -> np.ndarray | None:
@@ -420,10 +427,15 @@ class ClassifierSystem(BaseEstimator):
         """Match every (active) classifier against every message in one vectorised expression.
 
         A condition matches a message iff ``message & care == value``; a classifier is in the
-        match set iff each of its two conditions matches at least one message (L80, L351).
+        match set iff each of its two conditions matches at least one message (L80, L351). For
+        messages of at most 10 bits that expression is kept evaluated for all 2^k messages, and a
+        cycle only takes the rows of its messages.
         """
         values = message_list.values
-        hits = (values[:, None] & self._care) == self._value
+        if self._match_table is not None:  # rows of the bitmask expression below, precomputed
+            hits = self._match_table.take(values, axis=0)
+        else:
+            hits = (values[:, None] & self._care) == self._value
         either = hits.any(axis=0) if len(values) > 1 else hits[0]
         n = self.n_classifiers
         matched = either[:n] & either[n:]
@@ -434,7 +446,7 @@ class ClassifierSystem(BaseEstimator):
 
     def _matched_by_environment(self, match_set: MatchSet, active: np.ndarray | None) -> bool:
         """Whether some active classifier has both conditions matched by MLENV messages alone."""
-        n_environment = len(match_set.message_list.environment)
+        n_environment = match_set.message_list.n_environment
         if n_environment == len(match_set.message_list):
             return len(match_set) > 0
         hits = match_set.hits
@@ -560,12 +572,12 @@ class ClassifierSystem(BaseEstimator):
         bids = self._bids(winners)
         strength[winners] -= bids
         message_list = match_set.message_list
-        n_environment = len(message_list.environment)
+        n_environment = message_list.n_environment
         if len(message_list) == n_environment:
             return
-        # matching[j, w]: message j matches a condition of winner w (take: 2-D fancy indexing is slow)
-        both = match_set.hits.take(np.concatenate((winners, winners + self.n_classifiers)), axis=1)
-        matching = both[:, : winners.size] | both[:, winners.size :]
+        # matching[j, w]: message j matches a condition of winner w (take: fancy indexing is slower)
+        both = match_set.hits.reshape(len(message_list), 2, self.n_classifiers).take(winners, axis=2)
+        matching = both[:, 0] | both[:, 1]
         share = bids / matching.sum(axis=0)
         for j, posters in enumerate(message_list.posters, start=n_environment):
             if posters:
@@ -600,25 +612,21 @@ class ClassifierSystem(BaseEstimator):
         if self.life_tax:
             self.strength_ *= 1.0 - self.life_tax
 
-    def _post(self, internal_winners: np.ndarray, effector_winners: np.ndarray) -> tuple[np.ndarray, list[list[int]], int]:
+    def _post(self, internal_winners: np.ndarray, effector_winners: np.ndarray) -> tuple[list[int], list[list[int]], int]:
         """The next cycle's MLI and MLEFF, each message kept once with the list of its posters."""
         values: list[int] = []
         posters: list[list[int]] = []
-        n_internal = 0
         for winners in (internal_winners, effector_winners):
-            if winners.size:
-                messages = self.action_[winners]
-                same = winners.size == 1 or (winners is effector_winners and self._effector_shift == 0)
-                if same or (messages == messages[0]).all():
-                    values.append(int(messages[0]))
-                    posters.append(winners.tolist())
-                else:
-                    distinct, which = np.unique(messages, return_inverse=True)
-                    values.extend(distinct.tolist())
-                    posters.extend(winners[which == j].tolist() for j in range(distinct.size))
+            if winners.size == 1 or (winners.size and winners is effector_winners and self._effector_shift == 0):
+                values.append(int(self.action_[winners[0]]))  # effector winners share the command: one message
+                posters.append(winners.tolist())
+            elif winners.size:
+                distinct, which = np.unique(self.action_[winners], return_inverse=True)
+                values.extend(distinct.tolist())
+                posters.extend(winners[which == j].tolist() for j in range(distinct.size))
             if winners is internal_winners:
                 n_internal = len(values)
-        return (np.array(values, dtype=np.int64) if values else _EMPTY), posters, n_internal
+        return values, posters, n_internal
 
     # ------------------------------------------------------------------ rule discovery
 

@@ -16,7 +16,7 @@ import math
 from dataclasses import dataclass
 
 from shaping import autonomouse as am
-from shaping.worlds import CLOSE_PX, FOOD_RANGE_PX, SONAR_RANGE_PX, Geometry, Move, sonar_reading
+from shaping.worlds import FOOD_RANGE_PX, LAIR_RADIUS_PX, SONAR_RANGE_PX, Geometry, Move, sonar_reading
 
 _EPS_PX = 1e-9
 
@@ -123,7 +123,7 @@ class ReinforcementProgram:
 
     def to_lair_and_wait(self, before: Geometry, seen: Geometry, move: Move) -> bool:
         """RP-Escape (L363): approach the lair while it is far, stay still once it is close."""
-        if _gap(before, before.lair) > CLOSE_PX:
+        if _gap(before, before.lair) > LAIR_RADIUS_PX:
             return _gap(seen, seen.lair) < _gap(before, before.lair) - _EPS_PX
         return _still(before, seen)
 

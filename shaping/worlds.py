@@ -23,9 +23,11 @@ from shaping import autonomouse as am
 from shaping.autonomouse import AutonoMouse, MovingObject, Pose
 
 CLOSE_PX = 30.0
-"""Below this distance an object is "very close" (close/far bit 0, L362); also the lair's radius."""
-LAIR_XY = (am.ARENA_WIDTH_PX - CLOSE_PX, am.ARENA_HEIGHT_PX - CLOSE_PX)
-"""The lair, in the upper-right corner (L338)."""
+"""Below this distance the light is "very close" (close/far bit 0, L362)."""
+LAIR_RADIUS_PX = 60.0
+"""The lair is a disc of this radius centred in the upper-right corner (L338); inside it the
+lair is "very close"."""
+LAIR_XY = (am.ARENA_WIDTH_PX, am.ARENA_HEIGHT_PX)
 FOOD_RANGE_PX = 45.0
 """Food is seen, and the mouse is hungry, within this distance (L237)."""
 PREDATOR_ABSENT_CYCLES = (100, 300)
@@ -173,8 +175,8 @@ class AutonoMouseWorld(World):
         raise NotImplementedError
 
 
-def _far(pose: Pose, xy: tuple[float, float]) -> int:
-    return int(am.distance(pose.xy, xy) > CLOSE_PX)
+def _far(pose: Pose, xy: tuple[float, float], close_px: float = CLOSE_PX) -> int:
+    return int(am.distance(pose.xy, xy) > close_px)
 
 
 class ChaseWorld(AutonoMouseWorld):
@@ -244,7 +246,8 @@ class ChaseEscapeWorld(ChaseWorld):
     def sensors(self) -> dict[str, int]:
         pose = self.body.pose
         return {"light_position": am.two_eye_code(am.bearing(pose, self.light.xy)), "light_far": _far(pose, self.light.xy),
-                "lair_position": am.two_eye_code(am.bearing(pose, LAIR_XY)), "lair_far": _far(pose, LAIR_XY),
+                "lair_position": am.two_eye_code(am.bearing(pose, LAIR_XY)),
+                "lair_far": _far(pose, LAIR_XY, LAIR_RADIUS_PX),
                 "predator_heard": int(self.predator.here)}
 
     def geometry(self, pose: Pose | None = None) -> Geometry:

@@ -16,7 +16,7 @@ def matches(condition: str, message: str) -> bool:
 
 @st.composite
 def populations(draw):
-    k = draw(st.integers(3, 10))
+    k = draw(st.integers(3, 14))  # up to 10 bits matching uses the tabulated path, above the direct one
     n = draw(st.integers(2, 12))
     ternary = st.text("01#", min_size=k, max_size=k)
     binary = st.text("01", min_size=k, max_size=k)
