@@ -12,6 +12,7 @@ and the next start offers to resume.
 from __future__ import annotations
 
 import argparse
+from collections import deque
 import queue
 import signal
 import sys
@@ -30,6 +31,8 @@ from teleop.panel_views import CameraViews, FeaturePlots, has_cameras
 
 FRAME_S = 0.1
 """Wall seconds between two refreshes of the views."""
+TRAIL = 8
+"""How many of the latest states the status line lists (a state held for one tick still shows)."""
 LOOPBACK = ("127.0.0.1", "localhost", "::1")
 
 
@@ -44,6 +47,7 @@ class Panel:
         self.commands: queue.SimpleQueue = queue.SimpleQueue()
         self.session = None
         self.paused, self.speed, self.blamed, self.message = False, 1.0, [], ""
+        self.trail: deque[str] = deque(maxlen=TRAIL)
         features = [f.name for f in world.features]
         self.controls = Controls(server, self.enqueue, behaviours=sorted(ATOMIC), features=features)
         self.library = LibraryOps(library, self.controls)
@@ -71,9 +75,11 @@ class Panel:
         while not stop.is_set():
             while not self.commands.empty():
                 self._do(*self.commands.get())
+                self._track()
             now = time.monotonic()
             if self.session is not None and not self.paused and now >= due:
                 self.session.step()
+                self._track()
                 self.plots.add(self.world.time_s, self.world.observe())
                 due = max(due + self.world.tick_s / self.speed, now)
             if now - shown >= FRAME_S:
@@ -90,6 +96,10 @@ class Panel:
         except Exception as exc:  # keep serving; the page shows what went wrong
             traceback.print_exc()
             self.message = f"**{op} failed:** {type(exc).__name__}: {exc}"
+
+    def _track(self) -> None:
+        if self.session is not None and (not self.trail or self.trail[-1] != self.session.state):
+            self.trail.append(self.session.state)
 
     def _show(self) -> None:
         c = self.controls
@@ -111,7 +121,8 @@ class Panel:
             c.diagram.content, self._shown_svg = svg, svg
         run = "paused" if self.paused else f"{self.speed:g}× real time"
         c.status.content = (f"**{snap['name']}** · {snap['mode']} · state **{snap['state']}** · t = {snap['time_s']:.1f} s · "
-                            f"episode {snap['episode']} · {snap['n_examples']} examples · {run}" + self._note())
+                            f"episode {snap['episode']} · {snap['n_examples']} examples · {run}\n\n"
+                            f"latest states: {' → '.join(self.trail)}" + self._note())
 
     def _note(self) -> str:
         return f"\n\n{self.message}" if self.message else ""
@@ -131,6 +142,7 @@ class Panel:
         if self.session is not None:
             self.session.close()
         self.session, self.blamed = session, []
+        self.trail.clear()
         self.controls.resume.visible = False
         self.controls.set_states(session.state_names)
         self.controls.save.label = f"Save {session.name!r} to the library"
@@ -181,7 +193,10 @@ class Panel:
 
     def _op_toggle(self) -> None:
         session = self._session()
-        session.train() if session.mode == "testing" else session.test()
+        if session.mode == "testing":
+            session.train()
+        else:
+            session.test()
 
     def _op_undo(self) -> None:
         removed = self._session().undo(1)
@@ -214,6 +229,7 @@ class Panel:
     def _op_reset(self, *, start: int) -> None:
         session = self._session()
         session.reset(seed=self.seed + session.episode + 1, start=start)
+        self.trail.clear()
         self.scene.rebuild()
         self.follow.reset()
 
