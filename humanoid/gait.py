@@ -89,8 +89,8 @@ class Gait:
         self.motion = Motion.STOP
         self._omega, self._com_height_m = 0.0, 1.0
         self._q = self.kinematics.configuration(self._fixed_joints())
-        self._q = self._solve(self._q)
-        self._q = self._solve(self._q)
+        for _ in range(5):
+            self._q = self._solve(self._q)
         com_height_m = self.kinematics.centre_of_mass(self._q)[2] - self.kinematics.frame_pose(self._q, "l_sole")[0][2]
         self._com_height_m = float(com_height_m)
         self._omega = float(np.sqrt(9.81 / com_height_m))
@@ -116,7 +116,7 @@ class Gait:
 
     def _approach(self, value: float, goal: float, full: float, dt: float) -> float:
         rate = abs(full) * dt / self.params.ramp_s
-        return value + float(np.clip(goal - value, -rate, rate))
+        return value + min(max(goal - value, -rate), rate)
 
     def _update_command(self, dt: float) -> None:
         p = self.params
@@ -174,7 +174,7 @@ class Gait:
         return targets
 
     def _solve(self, q: np.ndarray) -> np.ndarray:
-        return self.kinematics.solve_ik(q, self._targets(), self._leg_joints, max_iterations=4, tolerance=1e-5)
+        return self.kinematics.solve_ik(q, self._targets(), self._leg_joints, max_iterations=2, tolerance=1e-5)
 
     def tick(self, dt: float, gyro_rad_s=None) -> np.ndarray:
         """Advance the gait by ``dt`` seconds; joint targets in :func:`humanoid.urdf.joint_names` order.

@@ -38,6 +38,7 @@ class Kinematics:
             raise KinematicsError(f"no URDF file at {urdf_path}")
         self.model = pin.buildModelFromUrdf(str(urdf_path), pin.JointModelFreeFlyer())
         self.data = self.model.createData()
+        self._ik_cache: dict = {}
         self.joint_names = tuple(n for n in self.model.names[2:])
         """Joints after the free flyer, in pinocchio's order."""
 
@@ -87,6 +88,18 @@ class Kinematics:
         """Total mass of the model."""
         return float(sum(inertia.mass for inertia in self.model.inertias))
 
+    def _ik_problem(self, frames: tuple[str, ...], joints: tuple[str, ...], orientation_weight: float):
+        """Indices, limits and weights of an IK problem, computed once per frames and joints."""
+        key = (frames, joints, orientation_weight)
+        if key not in self._ik_cache:
+            q_index = np.array([self._joint(j).idx_q for j in joints])
+            v_index = np.array([self._joint(j).idx_v for j in joints])
+            weights = np.tile(np.r_[np.ones(3), np.full(3, orientation_weight)], len(frames))
+            self._ik_cache[key] = ([self._frame_id(f) for f in frames], q_index, v_index,
+                                   self.model.lowerPositionLimit[q_index], self.model.upperPositionLimit[q_index],
+                                   weights)
+        return self._ik_cache[key]
+
     def solve_ik(self, q0: np.ndarray, targets: Mapping[str, tuple[np.ndarray, np.ndarray]],
                  joints: Sequence[str], *, orientation_weight: float = 0.3, max_iterations: int = 30,
                  tolerance: float = 1e-7, damping: float = 1e-8) -> np.ndarray:
@@ -98,12 +111,9 @@ class Kinematics:
         are respected. Returns the new configuration.
         """
         pin = self._pin
-        frame_ids = [self._frame_id(f) for f in targets]
+        frame_ids, q_index, v_index, low, high, weights = self._ik_problem(tuple(targets), tuple(joints),
+                                                                           orientation_weight)
         goals = list(targets.values())
-        q_index = np.array([self._joint(j).idx_q for j in joints])
-        v_index = np.array([self._joint(j).idx_v for j in joints])
-        low, high = self.model.lowerPositionLimit[q_index], self.model.upperPositionLimit[q_index]
-        weights = np.tile(np.r_[np.ones(3), np.full(3, orientation_weight)], len(frame_ids))
         q = q0.copy()
         frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         for _ in range(max_iterations):

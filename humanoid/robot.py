@@ -161,7 +161,8 @@ class Robot:
         self.servos.apply()
         position, orientation = self._p.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client_id)
         velocity, angular = self._p.getBaseVelocity(self.body_id, physicsClientId=self.client_id)
-        self.imu.update(rotation_matrix(from_pybullet(orientation)), np.array(velocity), np.array(angular))
+        R_world_torso = np.array(self._p.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+        self.imu.update(R_world_torso, np.array(velocity), np.array(angular))
         self._step_count += 1
 
     def link_pose(self, link: str) -> tuple[np.ndarray, np.ndarray]:

@@ -154,10 +154,9 @@ class ServoBank:
         error = self.targets_rad + self.offset_rad - q
         error[np.abs(error) < self.deadband_rad] = 0.0
         w0 = self.no_load_speed_rad_s
-        request = np.clip(self.stiffness_1_s * error, -w0, w0)
-        motoring = request * speed > 0
-        line = self.stall_torque_nm * np.clip(1.0 - np.abs(speed) / w0, 0.0, 1.0)
-        torque_nm = np.where(motoring, line, self.stall_torque_nm) * self.torque_scale
+        request = np.minimum(np.maximum(self.stiffness_1_s * error, -w0), w0)
+        line = self.stall_torque_nm * np.maximum(1.0 - np.abs(speed) / w0, 0.0)
+        torque_nm = np.where(request * speed > 0, line, self.stall_torque_nm) * self.torque_scale
         self._p.setJointMotorControlArray(
             self.body_id, self.joint_indices, self._p.VELOCITY_CONTROL,
             targetVelocities=request.tolist(), forces=torque_nm.tolist(), physicsClientId=self.client_id)

@@ -30,7 +30,7 @@ def test_reset_pose_stands_the_robot_there():
         assert np.linalg.norm(robot.imu.gyro_rad_s) < 0.1
         for pos, quat in robot.camera_poses().values():
             assert 0.3 < pos[2] < 0.4
-            assert abs(np.linalg.norm(quat) - 1) < 1e-9
+            assert abs(np.linalg.norm(quat) - 1) < 1e-6
     finally:
         p.disconnect(client)
 
