@@ -93,6 +93,12 @@ class Automaton(Behavior):
         for state_name, behavior in states.items():
             self.add_state(state_name, behavior)
         uses = [f if isinstance(f, FeatureUse) else FeatureUse(f) for f in features]
+        for u in uses:
+            for param, target in u.bindings.items():
+                if param not in u.feature.parameters:
+                    raise ValueError(f"automaton {name!r}: feature {u.feature.name!r} binds unknown parameter {param!r}")
+                if target.startswith("$") and target[1:] not in self.parameters:
+                    raise ValueError(f"automaton {name!r}: feature {u.feature.name!r} binds {param!r} to {target!r}, not a parameter of {name!r}")
         keys = [u.key for u in uses]
         if len(set(keys)) != len(keys) or set(keys) & set(FLAGS):
             raise ValueError(f"automaton {name!r}: feature keys must be unique and not 'done'/'failed', got {keys}")
@@ -230,9 +236,14 @@ def find_cycle(behavior: Behavior, root: Behavior) -> list[str] | None:
     name is refused as well as an object placed inside itself.
     """
 
+    seen: set[int] = set()  # a behaviour shared by several states is walked once
+
     def walk(node: Behavior, path: list[str]) -> list[str] | None:
         if node is root or (isinstance(node, Automaton) and node.name == root.name):
             return path + [root.name]
+        if id(node) in seen:
+            return None
+        seen.add(id(node))
         for child in getattr(node, "children", lambda: ())():
             found = walk(child, path + [node.name])
             if found:

@@ -14,7 +14,6 @@ import fcntl
 import json
 import math
 import os
-import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Iterator, Mapping
@@ -24,6 +23,7 @@ from hfa.behaviors.atomic import ATOMIC, make_atomic
 from hfa.behaviors.base import Behavior
 from hfa.errors import Error, LibraryError
 from hfa.features import Feature, check_vector
+from hfa.files import write_atomic
 from hfa.learners.examples import ExampleSet
 from hfa.learners.transition import SHARED, TransitionLearner
 from hfa.learners.tree import TransitionTree
@@ -108,7 +108,13 @@ def _number(value: Any, where: str, *, low: float, high: float, integer: bool = 
 
 
 def _build(name: str, entries: Mapping[str, Any], source: str, built: dict[str, Automaton]) -> Automaton:
-    """Build a fresh automaton from the entries (children built fresh too)."""
+    """Build an automaton from the entries, each sub-automaton once per call of the caller.
+
+    States that use the same sub-automaton share one instance: without recursion it is active in
+    at most one of them at a time, and rebuilding it for each use would be exponential in depth.
+    """
+    if name in built:
+        return built[name]
     where = f"automata.{name}"
     try:
         return _build_entry(name, entries, source, built)
@@ -229,26 +235,6 @@ def _sub_automata(automaton: Automaton) -> Iterator[Automaton]:
         if isinstance(state.behavior, Automaton):
             yield from _sub_automata(state.behavior)
             yield state.behavior
-
-
-def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` so that a crash leaves either the old file or the new one."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    dir_fd = os.open(path.parent, os.O_RDONLY)
-    try:
-        os.fsync(dir_fd)
-    finally:
-        os.close(dir_fd)
 
 
 class Library:

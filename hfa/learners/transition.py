@@ -100,5 +100,5 @@ class TransitionLearner:
         row = self.encoder_.encode(vector)
         if self.decision == "argmax":
             return tree.predict_one(row)
-        proba = tree.proba_[tree.leaf(row)]
-        return tree.classes_[int(self.rng_.choice(len(proba), p=proba))]
+        proba = np.asarray(tree.proba_[tree.leaf(row)])
+        return tree.classes_[int(self.rng_.choice(len(proba), p=proba / proba.sum()))]  # a stored leaf may be rounded

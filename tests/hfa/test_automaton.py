@@ -323,6 +323,14 @@ def test_a_parameterised_feature_is_measured_with_its_bindings():
     assert auto.current == START
 
 
+def test_feature_bindings_are_checked_at_construction():
+    dist = continuous("distance_to", parameters=("to",))
+    with pytest.raises(ValueError, match="unknown parameter 'from'"):
+        Automaton("a", {}, [FeatureUse(dist, {"from": "ball"})])
+    with pytest.raises(ValueError, match=r"\$nope"):
+        Automaton("a", {}, [FeatureUse(dist, {"to": "$nope"})], parameters=("thing",))
+
+
 def test_a_parameterised_feature_left_unbound_is_refused_at_start():
     use = FeatureUse(continuous("distance_to", parameters=("to",)))
     auto = Automaton("approach", {"walk": ScriptedBehaviour("walk")}, [use])

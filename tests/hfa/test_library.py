@@ -1,0 +1,419 @@
+"""The behaviour library: round trips, atomic and concurrent writes, and refusing bad files."""
+
+import json
+import math
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from hfa import START, Automaton, FeatureUse, State, boolean, categorical, continuous, toroidal, trivial
+from hfa.behaviors import Stop, TurnLeft, TurnRight, WalkForward
+from hfa.errors import LibraryError, RecursionRefused
+from hfa.library import FORMAT_VERSION, Library, parse
+from hfa.learners import TransitionLearner
+from hfa.testing import ScriptedBehaviour
+
+IDLE = {"done": False, "failed": False}
+COLOURS = ("red", "green", "blue")
+DIST = FeatureUse(continuous("distance_to", parameters=("to",)), {"to": "$thing"})
+APPROACH_STATES = ("walk", "left", "right")
+
+
+def approach(seed=0, **learner):
+    """A parameterised automaton over every feature kind, taught from seeded random examples."""
+    auto = Automaton("approach", {"walk": WalkForward(), "left": TurnLeft(), "right": TurnRight(), "unused": Stop()},
+                     [continuous("ball_x"), toroidal("heading", math.tau), categorical("colour", COLOURS), boolean("seen"), DIST],
+                     parameters=("thing",), learner=TransitionLearner(**learner))
+    rng = np.random.default_rng(seed)
+    state = START
+    for i in range(40):
+        target = str(rng.choice([*APPROACH_STATES, "done"]))
+        auto.examples.record(state, target, random_vector(rng), time_s=0.1 * i)
+        state = START if target == "done" else target
+    return auto.fit()
+
+
+def random_vector(rng):
+    return {"ball_x": float(rng.uniform(0, 640)), "heading": float(rng.uniform(0, math.tau)), "colour": str(rng.choice(COLOURS)),
+            "seen": bool(rng.integers(2)), DIST.key: float(rng.uniform(0, 3)), "done": bool(rng.integers(2)), "failed": False}
+
+
+def fetch(sub):
+    auto = Automaton("fetch", {"go": State(sub, {"thing": "$obj"}), "halt": Stop()}, [boolean("seen")], parameters=("obj",))
+    auto.examples.record(START, "go", {"seen": True, **IDLE}, time_s=0.0)
+    auto.examples.record("go", "halt", {"seen": False, **IDLE}, time_s=1.0)
+    return auto.fit()
+
+
+@pytest.fixture
+def lib(tmp_path):
+    library = Library(tmp_path / "lib.json")
+    library.save(fetch(approach()))
+    return library
+
+
+def test_the_file_is_versioned_readable_json(lib):
+    doc = json.loads(lib.path.read_text())
+    assert doc["format_version"] == FORMAT_VERSION == 1
+    assert sorted(doc["automata"]) == ["approach", "fetch"] == lib.names()
+    assert doc["automata"]["fetch"]["states"]["go"] == {"behavior": {"automaton": "approach"}, "bindings": {"thing": "$obj"}}
+    assert doc["automata"]["approach"]["features"][-1] == {"name": "distance_to", "kind": "continuous", "parameters": ["to"],
+                                                         "bindings": {"to": "$thing"}}
+
+
+def test_saving_discards_unused_states(lib):
+    assert sorted(lib.entry("approach")["states"]) == sorted(APPROACH_STATES)
+    assert "unused" not in lib.load("approach").states
+
+
+vectors = st.fixed_dictionaries({
+    "ball_x": st.floats(-100, 800), "heading": st.floats(-10, 10), "colour": st.sampled_from(COLOURS), "seen": st.booleans(),
+    DIST.key: st.floats(0, 5), "done": st.booleans(), "failed": st.booleans()})
+
+
+@pytest.fixture(scope="module")
+def saved_pair(tmp_path_factory):
+    original = approach(seed=3)
+    library = Library(tmp_path_factory.mktemp("rt") / "lib.json")
+    library.save(original)
+    return original, library.load("approach")
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(vector=vectors, state=st.sampled_from((START, *APPROACH_STATES, "unused")))
+def test_property_a_loaded_automaton_makes_every_transition_of_the_saved_one(saved_pair, vector, state):
+    original, loaded = saved_pair
+    assert loaded.transition(state, vector) == original.transition(state, vector)
+    assert loaded.distribution(state, vector) == original.distribution(state, vector)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(seed=st.integers(0, 2**32 - 1), stateless=st.booleans(), queries=st.lists(vectors, min_size=1, max_size=5))
+def test_property_round_trip_of_randomly_taught_automata(tmp_path, seed, stateless, queries):
+    original = approach(seed=seed, stateless=stateless, max_depth=int(seed % 5) + 1)
+    library = Library(tmp_path / f"rt-{seed}-{stateless}.json")
+    library.save(original)
+    loaded = library.load("approach")
+    assert loaded.examples.examples == original.examples.examples
+    assert loaded.learner.get_params() == original.learner.get_params()
+    for vector in queries:
+        for state in (START, *APPROACH_STATES):
+            assert loaded.transition(state, vector) == original.transition(state, vector)
+
+
+def test_a_loaded_hierarchy_runs_like_the_saved_one(lib):
+    loaded = lib.load("fetch")
+    go = loaded.states["go"]
+    assert isinstance(go.behavior, Automaton) and go.bindings == {"thing": "$obj"}
+    assert go.behavior.parameters == ("thing",)
+    assert loaded.transition("go", {"seen": False, **IDLE}) == "halt"
+    assert lib.load("fetch") is not loaded  # each load is a fresh instance
+
+
+def test_saving_an_unregistered_behaviour_is_refused_and_leaves_the_file(lib):
+    before = lib.path.read_text()
+    auto = Automaton("custom", {"dance": ScriptedBehaviour("dance")})
+    auto.examples.record(START, "dance", IDLE, time_s=0.0)
+    with pytest.raises(LibraryError, match="unknown atomic behaviour 'dance'"):
+        lib.save(auto.fit())
+    assert lib.path.read_text() == before
+
+
+def test_delete_refuses_an_automaton_still_in_use(lib):
+    with pytest.raises(LibraryError, match="used by"):
+        lib.delete("approach")
+    lib.delete("fetch")
+    lib.delete("approach")
+    assert lib.names() == []
+    with pytest.raises(LibraryError, match="no automaton named 'x'"):
+        lib.load("x")
+
+
+def test_trivial_automata_round_trip(tmp_path):
+    library = Library(tmp_path / "lib.json")
+    library.save(trivial(WalkForward(), "walk2"))
+    loaded = library.load("walk2")
+    assert loaded.transition(START, IDLE) == "walk_forward"
+    assert loaded.transition("walk_forward", {"done": True, "failed": False}) == "done"
+
+
+# -- atomic and concurrent writes -------------------------------------------------------------
+@pytest.mark.parametrize("victim", ["replace", "fsync", "dumps"])
+def test_a_failing_write_leaves_the_previous_file_and_no_temporary(lib, monkeypatch, victim):
+    before = lib.path.read_text()
+
+    def boom(*args, **kwargs):
+        raise OSError("disk on fire")
+
+    if victim == "dumps":  # a serialiser bug: what would be written does not read back
+        monkeypatch.setattr(json, "dumps", lambda *args, **kwargs: '{"format_version": 1, "automata": ')
+        error = LibraryError
+    else:
+        monkeypatch.setattr(os, victim, boom)
+        error = OSError
+    with pytest.raises(error):
+        lib.save(trivial(WalkForward(), "walk2"))
+    monkeypatch.undo()
+    assert lib.path.read_text() == before
+    assert sorted(p.name for p in lib.path.parent.iterdir()) == ["lib.json", "lib.json.lock"]
+
+
+CRASH = textwrap.dedent("""
+    import os, signal, sys
+    from hfa import trivial
+    from hfa.behaviors import WalkForward
+    from hfa.library import Library
+    victim = sys.argv[2]
+    def die(*args, **kwargs):
+        os.kill(os.getpid(), signal.SIGKILL)
+    if victim == "replace":
+        os.replace = die
+    else:
+        os.fsync = die
+    Library(sys.argv[1]).save(trivial(WalkForward(), "walk2"))
+""")
+
+
+@pytest.mark.parametrize("victim", ["replace", "fsync"])
+def test_a_process_killed_while_saving_leaves_the_previous_file(lib, victim):
+    before = lib.path.read_text()
+    proc = subprocess.run([sys.executable, "-c", CRASH, str(lib.path), victim], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == -9, proc.stderr
+    assert lib.path.read_text() == before
+    assert lib.names() == ["approach", "fetch"]
+
+
+SAVER = textwrap.dedent("""
+    import sys
+    from hfa import trivial
+    from hfa.behaviors import TurnLeft, WalkForward
+    from hfa.library import Library
+    lib, who = Library(sys.argv[1]), sys.argv[2]
+    for i in range(6):
+        lib.save(trivial(WalkForward() if i % 2 else TurnLeft(), f"{who}{i}"))
+""")
+
+
+def test_two_processes_saving_to_one_library_keep_every_entry(lib):
+    procs = [subprocess.Popen([sys.executable, "-c", SAVER, str(lib.path), who], stderr=subprocess.PIPE, text=True) for who in "pq"]
+    for proc in procs:
+        _, err = proc.communicate(timeout=120)
+        assert proc.returncode == 0, err
+    assert lib.names() == sorted(["approach", "fetch", *(f"{w}{i}" for w in "pq" for i in range(6))])
+
+
+# -- refusing bad files -----------------------------------------------------------------------
+def _doc(lib):
+    return json.loads(lib.path.read_text())
+
+
+def _set(doc, path, value):
+    *parents, last = path
+    node = doc
+    for key in parents:
+        node = node[key]
+    node[last] = value
+    return doc
+
+
+A = ("automata", "approach")
+TREE = (*A, "trees", START)
+BAD = {
+    "not JSON": (lambda text, doc: "{format_version: 1}", ["not a valid JSON document", "line 1"]),
+    "truncated": (lambda text, doc: text[: len(text) // 2], ["not a valid JSON document"]),
+    "empty": (lambda text, doc: "", ["not a valid JSON document"]),
+    "top level list": (lambda text, doc: "[]", ["top level must be an object"]),
+    "future version": (lambda text, doc: json.dumps(_set(doc, ("format_version",), 2)), ["format_version", "version 1", "says 2"]),
+    "no version": (lambda text, doc: json.dumps({"automata": {}}), ["format_version", "None"]),
+    "unknown top key": (lambda text, doc: json.dumps({**doc, "extra": 1}), ["unknown top-level keys ['extra']"]),
+    "duplicate key": (lambda text, doc: text.replace('"format_version": 1', '"format_version": 1, "format_version": 1'),
+                      ["duplicate key 'format_version'"]),
+    "duplicate feature": (lambda text, doc: json.dumps(_set(doc, (*A, "features", 1), doc["automata"]["approach"]["features"][0])),
+                          ["automata.approach", "unique"]),
+    "unknown behaviour": (lambda text, doc: json.dumps(_set(doc, (*A, "states", "walk", "behavior"), {"atomic": "fly"})),
+                          ["automata.approach", "states.walk.behavior", "unknown atomic behaviour 'fly'"]),
+    "missing automaton": (lambda text, doc: json.dumps(_set(doc, (*A, "states", "walk", "behavior"), {"automaton": "ghost"})),
+                          ["automata.approach", "no automaton named 'ghost'"]),
+    "recursion": (lambda text, doc: json.dumps(_set(doc, (*A, "states", "walk", "behavior"), {"automaton": "fetch"})),
+                  ["recursion refused", "approach -> fetch -> approach"]),
+    "self recursion": (lambda text, doc: json.dumps(_set(doc, (*A, "states", "walk", "behavior"), {"automaton": "approach"})),
+                       ["recursion refused", "approach -> approach"]),
+    "wrong feature kind": (lambda text, doc: json.dumps(_set(doc, (*A, "features", 0, "kind"), "ordinal")),
+                           ["automata.approach", "features[0]", "kind must be one of"]),
+    "reserved state": (lambda text, doc: json.dumps(_set(doc, (*A, "states", "start"), {"behavior": {"atomic": "idle"}})),
+                       ["automata.approach", "reserved"]),
+    "unknown binding": (lambda text, doc: json.dumps(_set(doc, ("automata", "fetch", "states", "go", "bindings"), {"speed": "fast"})),
+                        ["automata.fetch", "unknown parameter 'speed'"]),
+    "feature bound to a missing parameter": (
+        lambda text, doc: json.dumps(_set(_set(_set(doc, (*A, "features", 4, "bindings"), {"to": "$nope"}), (*A, "examples"), []), (*A, "trees"), None)),
+        ["automata.approach", "feature 'distance_to' binds 'to' to '$nope', not a parameter"]),
+    "learner key": (lambda text, doc: json.dumps(_set(doc, (*A, "learner", "depth"), 3)), ["automata.approach", "learner"]),
+    "absurd depth": (lambda text, doc: json.dumps(_set(doc, (*A, "learner", "max_depth"), 10**6)), ["automata.approach", "max_depth"]),
+    "example state": (lambda text, doc: json.dumps(_set(doc, (*A, "examples", 0, "next"), "fly")),
+                      ["automata.approach", "examples[0]", "unknown state 'fly'"]),
+    "example feature missing": (lambda text, doc: json.dumps(_set(doc, (*A, "examples", 2, "features"), {"ball_x": 1.0})),
+                                ["automata.approach", "examples[2]", "missing"]),
+    "example categorical": (lambda text, doc: json.dumps(_set(doc, (*A, "examples", 1, "features", "colour"), "pink")),
+                            ["automata.approach", "examples[1]", "'colour'", "pink"]),
+    "example wrong kind": (lambda text, doc: json.dumps(_set(doc, (*A, "examples", 1, "features", "ball_x"), "left")),
+                           ["automata.approach", "examples[1]", "'ball_x'", "expected a number"]),
+    "absurd time": (lambda text, doc: json.dumps(_set(doc, (*A, "examples", 0, "time_s"), 1e300)), ["examples[0]", "time_s"]),
+    "negative directive": (lambda text, doc: json.dumps(_set(doc, (*A, "examples", 0, "directive"), -1)), ["examples[0]", "directive"]),
+    "overflowing number": (lambda text, doc: json.dumps(doc).replace('"time_s": 0.0', '"time_s": 1e999', 1), ["examples[0]", "time_s"]),
+    "huge integer": (lambda text, doc: json.dumps(doc).replace('"directive": 1', '"directive": 1' + "0" * 5000, 1),
+                     ["not a valid JSON document"]),
+    "NaN": (lambda text, doc: json.dumps(doc).replace('"time_s": 0.0', '"time_s": NaN', 1), ["NaN is not a number JSON allows"]),
+    "tree threshold": (lambda text, doc: json.dumps(_set(doc, (*TREE, "threshold", 0), 12345.5)).replace("12345.5", "1e999"),
+                       ["trees.start", "threshold[0]=inf"]),
+    "tree loop": (lambda text, doc: json.dumps(_set(doc, (*TREE, "left", 0), 0)), ["trees.start", "children must come after"]),
+    "tree width": (lambda text, doc: json.dumps(_set(doc, (*TREE, "n_features"), 20)), ["trees.start", "does not fit"]),
+    "tree features absurd": (lambda text, doc: json.dumps(_set(doc, (*TREE, "n_features"), 10**9)), ["trees.start", "n_features"]),
+    "tree proba": (lambda text, doc: json.dumps(_set(doc, (*TREE, "proba", 0), [0.5] * 9)), ["trees.start", "proba[0]"]),
+    "tree state": (lambda text, doc: json.dumps(_set(doc, (*A, "trees", "fly"), doc["automata"]["approach"]["trees"][START])),
+                   ["trees.fly", "no such state"]),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_a_bad_file_is_refused_naming_the_file_the_place_and_the_reason(lib, case):
+    corrupt, fragments = BAD[case]
+    lib.path.write_text(corrupt(lib.path.read_text(), _doc(lib)))
+    with pytest.raises(LibraryError) as info:
+        lib.names()
+    message = str(info.value)
+    assert message.startswith(f"{lib.path}: ")
+    for fragment in fragments:
+        assert fragment in message, (fragment, message)
+
+
+def test_a_file_that_is_not_text_is_refused(lib):
+    lib.path.write_bytes(b"\xff\xfe\x00garbage")
+    with pytest.raises(LibraryError, match="cannot be read"):
+        lib.load("fetch")
+
+
+def test_a_deep_shared_hierarchy_is_validated_without_rebuilding_shared_parts(tmp_path):
+    # 40 levels, each using the one below twice: rebuilding shared parts would take 2**40 builds.
+    automata = {"level0": {"states": {"walk": {"behavior": {"atomic": "walk_forward"}}}}}
+    for i in range(1, 40):
+        automata[f"level{i}"] = {"states": {s: {"behavior": {"automaton": f"level{i - 1}"}} for s in ("one", "two")}}
+    path = tmp_path / "deep.json"
+    path.write_text(json.dumps({"format_version": 1, "automata": automata}))
+    assert len(Library(path).names()) == 40
+    top = Library(path).load("level39")
+    assert isinstance(top.states["one"].behavior, Automaton)
+
+
+def test_sampling_from_a_loaded_leaf_whose_probabilities_are_rounded(lib):
+    doc = _doc(lib)
+    entry = doc["automata"]["approach"]
+    entry["learner"]["decision"] = "sample"
+    entry["trees"] = {START: {"classes": ["left", "walk"], "n_features": 13, "feature": [0], "threshold": [0.0],
+                              "left": [-1], "right": [-1], "proba": [[0.3333333, 0.6666666]]}}
+    lib.path.write_text(json.dumps(doc))
+    auto = lib.load("approach")
+    assert {auto.transition(START, random_vector(np.random.default_rng(0))) for _ in range(50)} == {"left", "walk"}
+
+
+# -- fuzzing: a mutated good file is loaded fully or refused with LibraryError -------------------
+json_values = st.recursive(
+    st.none() | st.booleans() | st.integers(-3, 10**20) | st.floats(allow_nan=False, allow_infinity=False) | st.text(max_size=6)
+    | st.sampled_from(["start", "done", "walk", "approach", "fetch", "$obj", "$thing", "continuous", "toroidal", "categorical"]),
+    lambda children: st.lists(children, max_size=3) | st.dictionaries(st.text(max_size=6), children, max_size=3),
+    max_leaves=6)
+
+
+def _paths(node, prefix=()):
+    yield prefix
+    if isinstance(node, dict):
+        for key, value in node.items():
+            yield from _paths(value, (*prefix, key))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            yield from _paths(value, (*prefix, i))
+
+
+@pytest.fixture(scope="module")
+def good_text(tmp_path_factory):
+    library = Library(tmp_path_factory.mktemp("fuzz") / "lib.json")
+    small = approach(seed=5, max_depth=2)
+    small.examples.examples = small.examples.examples[:6]
+    library.save(fetch(small.fit()))
+    return library.path.read_text()
+
+
+def _loads_fully_or_refuses(path, text):
+    path.write_text(text)
+    library = Library(path)
+    try:
+        names = library.names()
+    except LibraryError as exc:
+        assert str(exc).startswith(f"{path}: ")
+        return
+    for name in names:
+        auto = library.load(name)
+        for e in auto.examples:
+            auto.transition(e.state, e.features)
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(data=st.data())
+def test_property_a_mutated_document_is_loaded_or_refused_with_library_error(good_text, tmp_path, data):
+    doc = json.loads(good_text)
+    paths = list(_paths(doc))
+    for _ in range(data.draw(st.integers(1, 3))):
+        path = data.draw(st.sampled_from(paths[1:]))
+        *parents, last = path
+        node = doc
+        try:
+            for key in parents:
+                node = node[key]
+            if data.draw(st.booleans()):
+                node[last] = data.draw(json_values)
+            elif isinstance(node, dict):
+                del node[last]
+            else:
+                node.pop(last)
+        except (KeyError, IndexError, TypeError):
+            continue  # an earlier mutation removed this place
+    _loads_fully_or_refuses(tmp_path / "mutated.json", json.dumps(doc))
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_property_a_corrupted_text_is_loaded_or_refused_with_library_error(good_text, tmp_path, data):
+    text = good_text
+    for _ in range(data.draw(st.integers(1, 4))):
+        at = data.draw(st.integers(0, len(text)))
+        cut = data.draw(st.integers(0, 8))
+        text = text[:at] + data.draw(st.text(alphabet='{}[]",:0123456789.-eE trufalsnNI\\', max_size=4)) + text[at + cut:]
+    _loads_fully_or_refuses(tmp_path / "corrupted.json", text)
+
+
+def test_recursion_is_refused_when_building_in_memory_too():
+    a = approach()
+    top = fetch(a)
+    with pytest.raises(RecursionRefused, match="approach -> fetch -> approach"):
+        a.add_state("loop", top)
+
+
+@settings(max_examples=80, deadline=None)
+@given(data=st.data())
+def test_property_library_graphs_with_a_cycle_are_always_refused(data):
+    n = data.draw(st.integers(1, 6))
+    edges = data.draw(st.sets(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), max_size=12))
+    cycle = data.draw(st.lists(st.integers(0, n - 1), min_size=1, max_size=n, unique=True))
+    edges |= {(cycle[i], cycle[(i + 1) % len(cycle)]) for i in range(len(cycle))}
+    automata = {}
+    for i in range(n):
+        states = {f"to{j}": {"behavior": {"automaton": f"a{j}"}} for (k, j) in sorted(edges) if k == i}
+        automata[f"a{i}"] = {"states": states or {"walk": {"behavior": {"atomic": "walk_forward"}}}}
+    with pytest.raises(LibraryError, match=r"recursion refused, cycle (a\d+)( -> a\d+)* -> \1$"):
+        parse(json.dumps({"format_version": 1, "automata": automata}), "graph.json")
