@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import ctypes
 import json
 import os
 import sys
@@ -23,7 +24,11 @@ class CommandError(Error, ValueError):
 
 @contextmanager
 def _quiet_stdout():
-    """Send what the simulator's C code prints on file descriptor 1 to stderr, so stdout holds only our output."""
+    """Send what the simulator's C code prints on file descriptor 1 to stderr, so stdout holds only our output.
+
+    C's stdio buffers are flushed before fd 1 is given back, so a banner printed at import (and still
+    buffered, as on a pipe) goes to stderr too instead of landing after our JSON at exit.
+    """
     sys.stdout.flush()
     saved = os.dup(1)
     os.dup2(2, 1)
@@ -31,6 +36,7 @@ def _quiet_stdout():
         yield
     finally:
         sys.stdout.flush()
+        ctypes.CDLL(None).fflush(None)
         os.dup2(saved, 1)
         os.close(saved)
 
