@@ -4,14 +4,15 @@ Figures (medians over ``repeats``; each repeat uses its own seed with servo and 
 
 - ``rtf_physics``: simulated / wall seconds of the physics alone (servo motors latched, robot
   standing), the baseline for ``rtf_gait``: physics plus the robot's side (gait, link, servos, IMU)
-  while walking and turning.
+  while walking and turning. The ``_cpu`` variants divide by this process's CPU seconds instead,
+  which stay meaningful when other jobs share the cores.
 - ``forward_speed_m_s``, ``lateral_drift_m_per_2m``: walking straight until 2 m are covered.
 - ``turn_rate_deg_s``: the slower of turning left and turning right, steady state.
 - ``soak_falls``: falls (detected by the IMU, robot reset where it fell) in ``soak_s`` simulated
   seconds of random commands held 0.5-5 s, summed over the repeats.
 - ``rtf_vision`` and its companions come from :func:`benchmarks.sim_vision.rtf_vision`.
 
-:func:`real_time_factor` times any number of simulated seconds with a per-step callback, for
+:func:`real_time_factors` times any number of simulated seconds with a per-step callback, for
 other stacks (e.g. vision) to measure the same way.
 """
 
@@ -42,22 +43,27 @@ def robot_on_plane(seed: int | None, *, servo_noise: bool = True) -> tuple[int, 
     return client, Robot(client, seed=seed, servo_noise=servo_noise)
 
 
-def real_time_factor(client: int, robot: Robot, sim_s: float, per_step: Callable[[int], None] | None = None,
-                     *, robot_side: bool = True) -> float:
-    """Run ``sim_s`` simulated seconds and return simulated / wall seconds.
+def real_time_factors(client: int, robot: Robot, sim_s: float, per_step: Callable[[int], None] | None = None,
+                      *, robot_side: bool = True) -> tuple[float, float]:
+    """Run ``sim_s`` simulated seconds; return simulated seconds per wall second and per CPU second.
 
     Each step calls ``per_step(step_index)`` (if given), then ``robot.step()`` (unless
     ``robot_side`` is False), then ``p.stepSimulation``.
     """
     n_steps = round(sim_s / robot.physics_dt)
-    t0 = time.perf_counter()
+    wall0, cpu0 = time.perf_counter(), time.process_time()
     for i in range(n_steps):
         if per_step is not None:
             per_step(i)
         if robot_side:
             robot.step()
         p.stepSimulation(physicsClientId=client)
-    return n_steps * robot.physics_dt / (time.perf_counter() - t0)
+    simulated = n_steps * robot.physics_dt
+    return simulated / (time.perf_counter() - wall0), simulated / max(time.process_time() - cpu0, 1e-9)
+
+
+def _advance(client: int, robot: Robot, sim_s: float, per_step=None) -> None:
+    real_time_factors(client, robot, sim_s, per_step)
 
 
 def _switcher(robot: Robot, seed: int) -> Callable[[int], None]:
@@ -83,11 +89,11 @@ def _walk(seed: int) -> tuple[float, float]:
     client, robot = robot_on_plane(seed)
     try:
         robot.locomote(Motion.FORWARD)
-        real_time_factor(client, robot, SETTLE_S)
+        _advance(client, robot, SETTLE_S)
         x0, y0, _ = robot.base_pose()
         t = 0.0
         while t < WALK_LIMIT_S:
-            real_time_factor(client, robot, 0.5)
+            _advance(client, robot, 0.5)
             t += 0.5
             x, y, _ = robot.base_pose()
             if math.hypot(x, y) >= 2.0 or robot.fallen():
@@ -103,24 +109,24 @@ def _turn_rate_deg_s(seed: int, motion: Motion) -> float:
     client, robot = robot_on_plane(seed)
     try:
         robot.locomote(motion)
-        real_time_factor(client, robot, SETTLE_S)
+        _advance(client, robot, SETTLE_S)
         yaws = [robot.base_pose()[2]]
         for _ in range(int(TURN_S / 0.5)):
-            real_time_factor(client, robot, 0.5)
+            _advance(client, robot, 0.5)
             yaws.append(robot.base_pose()[2])
         return abs(math.degrees(np.unwrap(yaws)[-1] - yaws[0])) / TURN_S
     finally:
         p.disconnect(client)
 
 
-def _rtfs(seed: int) -> tuple[float, float]:
+def _rtfs(seed: int) -> dict:
     client, robot = robot_on_plane(seed)
     try:
-        real_time_factor(client, robot, 0.5)
-        physics = real_time_factor(client, robot, 5.0, robot_side=False)
+        _advance(client, robot, 0.5)
+        physics = real_time_factors(client, robot, 5.0, robot_side=False)
         robot.reset_pose(0, 0, 0)
-        gait = real_time_factor(client, robot, 10.0, _switcher(robot, seed))
-        return physics, gait
+        gait = real_time_factors(client, robot, 10.0, _switcher(robot, seed))
+        return {"rtf_physics": physics[0], "rtf_physics_cpu": physics[1], "rtf_gait": gait[0], "rtf_gait_cpu": gait[1]}
     finally:
         p.disconnect(client)
 
@@ -129,7 +135,7 @@ def _soak(seed: int) -> int:
     client, robot = robot_on_plane(seed)
     try:
         switcher = _switcher(robot, seed)
-        real_time_factor(client, robot, SOAK_S, switcher)
+        _advance(client, robot, SOAK_S, switcher)
         return switcher.state["falls"]
     finally:
         p.disconnect(client)
@@ -139,11 +145,11 @@ def run(*, repeats: int = 5, progress: bool = True) -> dict:
     """The body figures for docs/humanoid.md, then the vision-stack real-time factor."""
     rows = []
     for k in tqdm(range(repeats), desc="sim", disable=not progress):
-        physics, gait = _rtfs(k)
         speed, drift = _walk(k)
-        turn = min(_turn_rate_deg_s(k, Motion.LEFT), _turn_rate_deg_s(k, Motion.RIGHT))
-        rows.append({"rtf_physics": physics, "rtf_gait": gait, "forward_speed_m_s": speed,
-                     "lateral_drift_m_per_2m": drift, "turn_rate_deg_s": turn, "falls": _soak(k)})
+        left, right = _turn_rate_deg_s(k, Motion.LEFT), _turn_rate_deg_s(k, Motion.RIGHT)
+        rows.append({**_rtfs(k), "forward_speed_m_s": speed, "lateral_drift_m_per_2m": drift,
+                     "turn_rate_deg_s": min(left, right), "turn_left_deg_s": left, "turn_right_deg_s": right,
+                     "falls": _soak(k)})
 
     def median(key: str) -> float:
         return statistics.median(r[key] for r in rows)
@@ -152,9 +158,13 @@ def run(*, repeats: int = 5, progress: bool = True) -> dict:
         "rtf_physics": round(median("rtf_physics"), 1),
         "rtf_gait": round(median("rtf_gait"), 1),
         "rtf_gait_to_physics_ratio": round(median("rtf_gait") / median("rtf_physics"), 3),
+        "rtf_physics_cpu": round(median("rtf_physics_cpu"), 1),
+        "rtf_gait_cpu": round(median("rtf_gait_cpu"), 1),
         "forward_speed_m_s": round(median("forward_speed_m_s"), 4),
         "lateral_drift_m_per_2m": round(median("lateral_drift_m_per_2m"), 3),
         "turn_rate_deg_s": round(median("turn_rate_deg_s"), 1),
+        "turn_left_deg_s": round(median("turn_left_deg_s"), 1),
+        "turn_right_deg_s": round(median("turn_right_deg_s"), 1),
         "soak_falls": int(sum(r["falls"] for r in rows)),
         "soak_s": SOAK_S * repeats,
         "physics_dt_s": Robot.physics_dt,

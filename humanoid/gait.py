@@ -52,6 +52,10 @@ class GaitParams:
     """Time for the amplitude, step length or turn to go from zero to full."""
     gyro_roll_gain: float = 0.03
     """Ankle-roll target offset per torso roll rate (rad per rad/s): damps rocking."""
+    heading_gain: float = 0.5
+    """While walking forward: turn per step (rad) per radian of heading lost since the walk began
+    (the IMU's gyro-integrated heading); holds the walk straight."""
+    heading_turn_limit_rad: float = 0.04
     gyro_pitch_gain: float = 0.0
     """Ankle-pitch target offset per torso pitch rate (rad per rad/s)."""
     arm_pitch_rad: float = 0.0
@@ -87,6 +91,8 @@ class Gait:
         self.step_length_m = 0.0
         self.turn_rad = 0.0
         self.motion = Motion.STOP
+        self._heading_ref_rad: float | None = None
+        self._heading_error_rad = 0.0
         self._omega, self._com_height_m = 0.0, 1.0
         self._q = self.kinematics.configuration(self._fixed_joints())
         for _ in range(5):
@@ -112,7 +118,10 @@ class Gait:
 
     def command(self, motion: Motion) -> None:
         """Follow ``motion`` from now on."""
-        self.motion = Motion(motion)
+        motion = Motion(motion)
+        if motion != self.motion:
+            self._heading_ref_rad = None
+        self.motion = motion
 
     def _approach(self, value: float, goal: float, full: float, dt: float) -> float:
         rate = abs(full) * dt / self.params.ramp_s
@@ -122,6 +131,9 @@ class Gait:
         p = self.params
         goal_length = p.step_length_m if self.motion == Motion.FORWARD else 0.0
         goal_turn = {Motion.LEFT: p.turn_step_rad, Motion.RIGHT: -p.turn_step_rad}.get(self.motion, 0.0)
+        if self.motion == Motion.FORWARD:
+            limit = p.heading_turn_limit_rad
+            goal_turn = min(max(-p.heading_gain * self._heading_error_rad, -limit), limit)
         moving = self.motion != Motion.STOP
         if moving or self.step_length_m or self.turn_rad:
             self.amplitude = self._approach(self.amplitude, 1.0, 1.0, dt)
@@ -176,11 +188,16 @@ class Gait:
     def _solve(self, q: np.ndarray) -> np.ndarray:
         return self.kinematics.solve_ik(q, self._targets(), self._leg_joints, max_iterations=2, tolerance=1e-5)
 
-    def tick(self, dt: float, gyro_rad_s=None) -> np.ndarray:
+    def tick(self, dt: float, gyro_rad_s=None, heading_rad: float | None = None) -> np.ndarray:
         """Advance the gait by ``dt`` seconds; joint targets in :func:`humanoid.urdf.joint_names` order.
 
-        ``gyro_rad_s`` (the IMU's torso rates) adds the damping offsets; without it the walk is open loop.
+        ``gyro_rad_s`` (the IMU's torso rates) adds the damping offsets and ``heading_rad`` (the
+        IMU's heading) the heading hold; without them the walk is open loop.
         """
+        if heading_rad is not None:
+            if self._heading_ref_rad is None:
+                self._heading_ref_rad = heading_rad
+            self._heading_error_rad = float(np.angle(np.exp(1j * (heading_rad - self._heading_ref_rad))))
         self._update_command(dt)
         if self.amplitude > 0.0:
             self.phase = (self.phase + dt / (2.0 * self.params.step_period_s)) % 1.0

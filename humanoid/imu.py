@@ -4,7 +4,9 @@ The real robot has two single-axis KRG-3 gyros and two dual-axis RAS-2 accelerom
 reports all three axes of each in the torso frame (x forward, y left, z up). The accelerometer
 measures specific force (standing still it reads +9.81 m/s^2 along the torso's up axis). The
 torso's tilt is estimated from the low-passed accelerometer, so a fall is what the robot itself
-could tell, not ground truth.
+could tell, not ground truth. The heading is the yaw of the attitude integrated from the gyros
+from the pose given at reset (integrating the body-frame yaw rate alone would drift as the walking
+torso rocks).
 """
 
 from __future__ import annotations
@@ -39,8 +41,9 @@ class Imu:
         self.fall_tilt_rad = fall_tilt_rad
         self.reset()
 
-    def reset(self) -> None:
-        """Back to standing still and upright."""
+    def reset(self, R_world_torso: np.ndarray | None = None) -> None:
+        """Back to standing still; the attitude integration starts from ``R_world_torso`` (default upright)."""
+        self._attitude = np.eye(3) if R_world_torso is None else np.array(R_world_torso, float)
         self.gyro_rad_s = np.zeros(3)
         self.accel_m_s2 = np.array([0.0, 0.0, GRAVITY_M_S2])
         self._accel_lowpass = self.accel_m_s2.copy()
@@ -59,6 +62,12 @@ class Imu:
             self.gyro_rad_s = self.gyro_rad_s + self._rng.normal(0.0, self.gyro_noise_rad_s, 3)
             self.accel_m_s2 = self.accel_m_s2 + self._rng.normal(0.0, self.accel_noise_m_s2, 3)
         self._accel_lowpass += self._alpha * (self.accel_m_s2 - self._accel_lowpass)
+        self._attitude = self._attitude @ _rotation_from_rates(self.gyro_rad_s * self.dt_s)
+
+    @property
+    def heading_rad(self) -> float:
+        """Yaw of the attitude integrated from the gyros since the last reset."""
+        return float(np.arctan2(self._attitude[1, 0], self._attitude[0, 0]))
 
     @property
     def tilt_rad(self) -> float:
@@ -70,3 +79,13 @@ class Imu:
     def fallen(self) -> bool:
         """Whether the torso leans further than ``fall_tilt_rad``."""
         return self.tilt_rad > self.fall_tilt_rad
+
+
+def _rotation_from_rates(rotation_vector: np.ndarray) -> np.ndarray:
+    """Rodrigues: the rotation by ``rotation_vector`` (axis times angle)."""
+    angle = float(np.linalg.norm(rotation_vector))
+    if angle < 1e-12:
+        return np.eye(3)
+    x, y, z = rotation_vector / angle
+    K = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * (K @ K)

@@ -142,7 +142,7 @@ class Robot:
         for j, value in zip(self.servos.joint_indices, targets):
             p.resetJointState(self.body_id, j, float(value), 0.0, physicsClientId=self.client_id)
         self.servos.set_targets(targets)
-        self.imu.reset()
+        self.imu.reset(rotation_matrix(quat))
         self._step_count = 0
         self._in_flight: list[tuple[int, np.ndarray]] = []
 
@@ -153,7 +153,7 @@ class Robot:
     def step(self) -> None:
         """One physics step of the robot side; the caller then runs ``p.stepSimulation``."""
         if self._step_count % self._gait_steps == 0:
-            targets = self.gait.tick(self._gait_steps * PHYSICS_DT, self.imu.gyro_rad_s)
+            targets = self.gait.tick(self._gait_steps * PHYSICS_DT, self.imu.gyro_rad_s, self.imu.heading_rad)
             arrival = self._step_count + max(1, round(self.link.latency_s / PHYSICS_DT))
             self._in_flight.append((arrival, targets))
         while self._in_flight and self._in_flight[0][0] <= self._step_count:
