@@ -1,4 +1,4 @@
-"""An open-loop inverse-kinematics walk, in the style of kid-size RoboCup teams (IKWalk).
+"""An inverse-kinematics walk in the style of kid-size RoboCup teams (IKWalk), with two IMU feedbacks.
 
 Each foot's pose is a function of the gait phase, in a "level" frame at the hip centre: on the
 ground a foot slides back (and turns) linearly relative to the hips, in the air it swings forward
@@ -35,15 +35,9 @@ class GaitParams:
     height_m: float = 0.155
     """Hip-pitch axis above the soles."""
     foot_x_m: float = 0.0
-    hip_spacing_m: float = 0.054
-    """Distance between the hip-yaw axes (the legs swing in planes this far apart)."""
     trunk_pitch_rad: float = 0.06
     zmp_y_m: float = 0.022
     """Where the sideways sway puts the zero-moment point: this far out from the hip centre, over the supporting sole."""
-    sway_gain: float = 1.0
-    """Lean per centre-of-mass travel, as a multiple of what a rigid body's lean would need."""
-    sway_lead: float = 0.0
-    """Fraction of a cycle by which the sway leads the steps (makes up for the servos' lag)."""
     step_length_m: float = 0.025
     """Forward travel of a sole relative to the hips during one ground phase."""
     turn_step_rad: float = 0.13
@@ -56,8 +50,6 @@ class GaitParams:
     """While walking forward: turn per step (rad) per radian of heading lost since the walk began
     (the IMU's gyro-integrated heading); holds the walk straight."""
     heading_turn_limit_rad: float = 0.04
-    gyro_pitch_gain: float = 0.0
-    """Ankle-pitch target offset per torso pitch rate (rad per rad/s)."""
     arm_pitch_rad: float = 0.0
     arm_roll_rad: float = 0.15
     elbow_rad: float = -0.3
@@ -69,18 +61,19 @@ class Gait:
     Args:
         kinematics: the robot's kinematics (feet frames ``l_sole``/``r_sole``, base ``torso``).
         hip_centre_m: the point between the hip-pitch axes, in the torso frame.
+        hip_spacing_m: distance between the hip-yaw axes (the legs swing in planes this far apart).
         params: tuning.
     """
 
-    def __init__(self, kinematics: Kinematics, hip_centre_m, params: GaitParams = GaitParams()):
+    def __init__(self, kinematics: Kinematics, hip_centre_m, hip_spacing_m: float, params: GaitParams = GaitParams()):
         self.kinematics = kinematics
         self.hip_centre_m = np.asarray(hip_centre_m, float)
+        self.hip_spacing_m = float(hip_spacing_m)
         self.params = params
         self.names = joint_names()
         self._leg_joints = [f"{s}_{j}" for s in SIDES for j in LEG_JOINTS]
         self._q_index = np.array([kinematics.joint_q_index(n) for n in self.names])
         self._roll_joints = [self.names.index(f"{s}_ankle_roll") for s in SIDES]
-        self._pitch_joints = [self.names.index(f"{s}_ankle_pitch") for s in SIDES]
         self.motion = Motion.STOP
         self.reset()
 
@@ -160,7 +153,7 @@ class Gait:
         ``y_zmp * (1 - cosh(w (t - T/2)) / cosh(w T/2))`` with ``w = sqrt(g / com_height)``.
         """
         p = self.params
-        switch = (self.phase + p.double_support / 4.0 + p.sway_lead) % 1.0
+        switch = (self.phase + p.double_support / 4.0) % 1.0
         side = -1.0 if switch < 0.5 else 1.0
         t = (switch % 0.5) * 2.0 * p.step_period_s
         half = p.step_period_s / 2.0
@@ -169,14 +162,14 @@ class Gait:
     def _targets(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         p = self.params
         com_y = self.amplitude * self._lateral_com_m()
-        lean = -np.arcsin(np.clip(p.sway_gain * com_y / self._com_height_m, -0.5, 0.5))
+        lean = -np.arcsin(np.clip(com_y / self._com_height_m, -0.5, 0.5))
         R_level_torso = _rot_x(lean) @ _rot_y(p.trunk_pitch_rad)
         targets = {}
         swing_start = {"l": 0.0, "r": 0.5}
         for s, sign in SIDES.items():
             step, lift = self._foot((self.phase - swing_start[s]) % 1.0)
             # The leg hangs from its hip in the leaning torso's sagittal plane down to the ground.
-            hip_y, hip_z = sign * p.hip_spacing_m / 2 * np.cos(lean), sign * p.hip_spacing_m / 2 * np.sin(lean)
+            hip_y, hip_z = sign * self.hip_spacing_m / 2 * np.cos(lean), sign * self.hip_spacing_m / 2 * np.sin(lean)
             leg = (p.height_m + hip_z) / np.cos(lean)
             yaw = step * self.turn_rad / 2.0
             neutral = np.array([p.foot_x_m, hip_y + leg * np.sin(lean), -p.height_m])
@@ -205,7 +198,6 @@ class Gait:
         targets = self.joint_targets()
         if gyro_rad_s is not None:
             targets[self._roll_joints] += self.params.gyro_roll_gain * gyro_rad_s[0]
-            targets[self._pitch_joints] += self.params.gyro_pitch_gain * gyro_rad_s[1]
         return targets
 
     def joint_targets(self) -> np.ndarray:

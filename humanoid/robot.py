@@ -123,7 +123,7 @@ class Robot:
         self.imu = Imu(dt_s=PHYSICS_DT, noise=servo_noise, rng=rng)
         self.kinematics = Kinematics(self.urdf_path)
         hip_centre = (0.0, 0.0, params.hip_z_m - params.hip_yaw_to_pitch_m)
-        self.gait = Gait(self.kinematics, hip_centre, gait_params)
+        self.gait = Gait(self.kinematics, hip_centre, params.hip_spacing_y_m, gait_params)
         self._gait_steps = max(1, round(max(GAIT_PERIOD_S, self.link.frame_period_s) / PHYSICS_DT))
         self.reset_pose(0.0, 0.0, 0.0)
 
