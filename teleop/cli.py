@@ -125,12 +125,18 @@ def _eval(args: argparse.Namespace) -> tuple[int, list[str]]:
 def _record(args: argparse.Namespace) -> tuple[int, list[str]]:
     lines: list[str] = []
     from teleop import recording
+    from teleop.demonstrators import HUMAN_REACTION_S, ExpertDemonstrator, NoviceDemonstrator
 
-    spec = {"kind": args.world, "params": {}}
+    spec = {"kind": args.world, "params": _params(args.param)}
+    if args.demonstrator == "expert":
+        demonstrator = ExpertDemonstrator(reaction_s=HUMAN_REACTION_S if args.reaction_s is None else args.reaction_s)
+    else:
+        demonstrator = NoviceDemonstrator(reaction_s=0.6 if args.reaction_s is None else args.reaction_s, error_rate=args.error_rate,
+                                          seed=args.seed)
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp, Progress(transient=True) as progress:
         library = args.library or str(Path(tmp) / "library.json")
-        demo = recording.record(args.recipe, world=spec, library=library, journal_dir=args.journal_dir,
+        demo = recording.record(args.recipe, world=spec, library=library, demonstrator=demonstrator, journal_dir=args.journal_dir,
                                 on_tick=_tick_bar(progress, recording.MAX_DEMO_S, worlds.tick_s(spec)))
     duration = demonstration.duration_s(demo)
     if duration > recording.MAX_DEMO_S:
@@ -185,6 +191,11 @@ def add_record_parser(subparsers) -> None:
     p.add_argument("recipe", choices=sorted(RECIPES))
     p.add_argument("--out", required=True, help="the demonstration file to write")
     p.add_argument("--world", choices=worlds.KINDS, default="humanoid", help="world kind (default: humanoid)")
+    p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE", help="world parameter (JSON value)")
+    p.add_argument("--demonstrator", choices=["expert", "novice"], default="expert", help="who teaches the servo (default: expert)")
+    p.add_argument("--reaction-s", type=float, help="the demonstrator's reaction delay (default: expert 0.3 s, novice 0.6 s)")
+    p.add_argument("--error-rate", type=float, default=0.2, help="novice: probability that a due press goes wrong")
+    p.add_argument("--seed", type=int, default=0, help="novice: seed of the mistakes")
     p.add_argument("--library", help="also keep the taught automata in this library (default: a temporary one)")
     p.add_argument("--journal-dir", help="journal each phase to DIR/NAME.jsonl")
     p.add_argument("--json", action="store_true", help="print one JSON object")

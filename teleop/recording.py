@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any, Callable, Mapping
 
 from teleop import demonstration, worlds
-from teleop.demonstrators import ExpertDemonstrator, StopWhenBigDemonstrator, ball_size_at
+from teleop.demonstrators import ExpertDemonstrator, NoviceDemonstrator, StopWhenBigDemonstrator, ball_size_at
 from teleop.journal import Journal
 from teleop.script import Episode, run
 from teleop.session import Session
@@ -54,34 +54,48 @@ def _play(session: Session, demonstrator, plan, on_tick) -> Session:
         session.close()
 
 
-def ball_servo(world, spec, library, *, journal_dir=None, on_tick=None) -> list[Session]:
+def ball_servo(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None) -> list[Session]:
     """Record the 4-state ball-servo automaton."""
     s = _session(world, spec, library, journal_dir, SERVO_PLAN[0], name="ball_servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES)
-    return [_play(s, ExpertDemonstrator(), SERVO_PLAN, on_tick)]
+    return [_play(s, demonstrator, SERVO_PLAN, on_tick)]
 
 
-def approach_and_stop(world, spec, library, *, journal_dir=None, on_tick=None) -> list[Session]:
-    """Record "approach", then "approach until the ball is big enough, then stop" on top of it."""
+def approach_and_stop(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None) -> list[Session]:
+    """Record "approach" (taught by ``demonstrator``), then "approach until the ball is big enough, then stop" on top of it."""
     first = _session(world, spec, library, journal_dir, APPROACH_PLAN[0], name="approach", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES)
-    _play(first, ExpertDemonstrator(), APPROACH_PLAN, on_tick)
+    _play(first, demonstrator, APPROACH_PLAN, on_tick)
     second = _session(world, spec, library, journal_dir, STOP_PLAN[0], name="approach_and_stop",
                       states={"approach": {"automaton": "approach"}, "stop": "stop"}, features=("ball_size", "ball_visible"))
-    _play(second, StopWhenBigDemonstrator(stop_size_px=ball_size_at(STOP_DISTANCE_M)), STOP_PLAN, on_tick)
+    stopper = StopWhenBigDemonstrator(stop_size_px=ball_size_at(STOP_DISTANCE_M), reaction_s=demonstrator.reaction_s)
+    _play(second, stopper, STOP_PLAN, on_tick)
     return [first, second]
+
+
+def describe(demonstrator) -> str:
+    """How a demonstration's note names its demonstrator."""
+    if isinstance(demonstrator, NoviceDemonstrator):
+        return (f"the scripted novice (reaction {demonstrator.reaction_s} s, error rate {demonstrator.error_rate}, "
+                f"wrong share {demonstrator.wrong_share}, seed {demonstrator.seed})")
+    return f"the scripted expert (reaction {demonstrator.reaction_s} s)"
 
 
 RECIPES: dict[str, Callable[..., list[Session]]] = {"ball-servo": ball_servo, "approach-and-stop": approach_and_stop}
 
 
-def record(recipe: str, *, world: Mapping[str, Any], library: str | os.PathLike, journal_dir=None, on_tick=None) -> dict[str, Any]:
-    """Run a recipe in a world of the given spec and return its demonstration (checked)."""
+def record(recipe: str, *, world: Mapping[str, Any], library: str | os.PathLike, demonstrator=None, journal_dir=None,
+           on_tick=None) -> dict[str, Any]:
+    """Run a recipe in a world of the given spec and return its demonstration (checked).
+
+    ``demonstrator`` teaches the servo (default: :class:`ExpertDemonstrator`); it needs a ``reaction_s``.
+    """
     if recipe not in RECIPES:
         raise ValueError(f"unknown demonstration {recipe!r}; known: {sorted(RECIPES)}")
     spec = worlds.check_spec(world)
+    demonstrator = demonstrator if demonstrator is not None else ExpertDemonstrator()
     w = worlds.make_world(spec)
     try:
-        sessions = RECIPES[recipe](w, spec, library, journal_dir=journal_dir, on_tick=on_tick)
+        sessions = RECIPES[recipe](w, spec, library, demonstrator=demonstrator, journal_dir=journal_dir, on_tick=on_tick)
     finally:
         worlds.close(w)
-    note = f"recorded by `hfa record-demo {recipe} --world {spec['kind']}` with the scripted expert (reaction 0.3 s)"
+    note = f"recorded by `hfa record-demo {recipe} --world {spec['kind']}` with {describe(demonstrator)}"
     return demonstration.build(spec, sessions, note=note)

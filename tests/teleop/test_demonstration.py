@@ -104,3 +104,17 @@ def test_hfa_replay_command_prints_one_json_object(servo_demo, tmp_path, capsys)
     assert main(["replay", str(path), "--library", str(tmp_path / "lib.json"), "--save", "mine", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["examples_match"] is True and out["phases"][0]["name"] == "mine"
+
+
+def test_hfa_record_demo_with_a_novice_writes_a_demonstration_that_replays(tmp_path, capsys):
+    from hfa.cli import main
+
+    out = tmp_path / "novice.json"
+    assert main(["record-demo", "ball-servo", "--world", "toy", "--demonstrator", "novice", "--error-rate", "0.3", "--seed", "3",
+                 "--out", str(out), "--journal-dir", str(tmp_path), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["simulated_s"] <= 300 and summary["phases"][0]["n_examples"] > 0
+    demo = demonstration.load(out)
+    assert "novice (reaction 0.6 s, error rate 0.3" in demo["note"]
+    assert (tmp_path / "ball_servo.jsonl").exists()
+    assert demonstration.replay(demo, library=tmp_path / "lib.json")[0]["examples_match"] is True
