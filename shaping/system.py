@@ -590,7 +590,8 @@ class ClassifierSystem(BaseEstimator):
     def reinforce(self, reinforcement: float, classifiers: np.ndarray) -> None:
         """Give the trainer's reinforcement to the classifiers whose messages selected the action.
 
-        Also records each one's reward R_C(t) for mutespec's variance (Welford's running formula).
+        Also records each one's reward R_C(t) for mutespec: the count, sum and sum of squares of
+        its rewards, from which var(R_C) = E[R^2] - E[R]^2.
         """
         if classifiers.size == 0:
             return
