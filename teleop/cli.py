@@ -105,17 +105,21 @@ def _eval(args: argparse.Namespace) -> tuple[int, list[str]]:
     lines: list[str] = []
     spec = demonstration.load(args.demo)["world"] if args.demo else {"kind": args.world, "params": {}}
     spec = {"kind": spec["kind"], "params": {**spec["params"], **_params(args.param)}}
+    band = tuple(float(v) for v in args.stop_band.split(","))
+    if len(band) != 2:
+        raise CommandError(f"--stop-band: expected MIN,MAX in metres, got {args.stop_band!r}")
     figures = evaluation.evaluate(args.library, args.name, world=spec, starts=worlds.parse_starts(args.starts), trials=args.trials,
-                                  time_limit_s=args.time_limit, seed=args.seed, n_jobs=args.jobs, progress=True)
+                                  time_limit_s=args.time_limit, goal=args.goal, stop_band_m=band, seed=args.seed, n_jobs=args.jobs,
+                                  progress=True)
     if args.out:
         figures["files"] = evaluation.write_results(figures, args.out)
     if args.json:
         lines.append(json.dumps({k: v for k, v in figures.items() if k != "trials"}))
     else:
         for label, r in figures["per_start"].items():
-            lines.append(f"start {label}: reached {r['n_reached']}/{r['n_trials']}, median {r['median_time_s']} s, fell {r['n_fell']}, "
+            lines.append(f"start {label}: success {r['n_success']}/{r['n_trials']}, median {r['median_time_s']} s, fell {r['n_fell']}, "
                          f"median final distance {r['median_final_distance_m']} m")
-        lines.append(f"overall: {figures['success_rate']:.0%} reached, median {figures['median_time_s']} s, {figures['wall_time_s']} s wall")
+        lines.append(f"overall: {figures['success_rate']:.0%} success, median {figures['median_time_s']} s, {figures['wall_time_s']} s wall")
         if args.out:
             print(f"wrote {', '.join(figures['files'].values())}", file=sys.stderr)
     return 0, lines
@@ -176,6 +180,9 @@ def add_eval_parser(subparsers) -> None:
     p.add_argument("--starts", default="1,2,3", help='start poses: "1,2,3" or "x,y,yaw;x,y,yaw" (metres, radians)')
     p.add_argument("--trials", type=int, default=10, help="trials per start pose")
     p.add_argument("--time-limit", type=float, default=120.0, help="simulated seconds per trial")
+    p.add_argument("--goal", choices=evaluation.GOALS, default="reach",
+                   help="reach: success is reaching the ball; stop: standing still for 2 s within --stop-band of it")
+    p.add_argument("--stop-band", default="0.15,0.40", help="goal stop: MIN,MAX distance from the ball in metres")
     p.add_argument("--seed", type=int, default=0, help="seed of the first trial (trial i: seed + i)")
     p.add_argument("--jobs", type=int, default=-1, help="worker processes (-1: one per core)")
     p.add_argument("--out", help="directory for trials.json, trials.csv and time_to_reach.png")

@@ -18,9 +18,18 @@ import time
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
+from hfa.automaton import Automaton
+from hfa.behaviors.atomic import Stop
+from hfa.behaviors.base import Behavior
 from hfa.library import Library, write_atomic
 from hfa.runner import run_trials
 from teleop import worlds
+
+GOALS = ("reach", "stop")
+STOP_BAND_M = (0.15, 0.40)
+"""Goal ``stop``: where the robot must stand, from the ball (the hierarchy task: short of it, not on it)."""
+HOLD_S = 2.0
+"""Goal ``stop``: standing still this long ends the run."""
 
 _WORLDS: dict[str, Any] = {}
 """The world each worker process reuses across its trials (building a humanoid world costs)."""
@@ -33,21 +42,45 @@ def _world(spec: Mapping[str, Any]):
     return _WORLDS[key]
 
 
-def run_episode(automaton, world, *, time_limit_s: float) -> dict[str, Any]:
-    """Let ``automaton`` drive in ``world`` (already reset) until reached, fallen, or out of time."""
+def active_leaf(behavior: Behavior) -> Behavior:
+    """The atomic behaviour running at the bottom of a hierarchy."""
+    while isinstance(behavior, Automaton):
+        behavior = behavior.states[behavior.current].behavior
+    return behavior
+
+
+def run_episode(automaton: Automaton, world, *, time_limit_s: float, goal: str = "reach",
+                stop_band_m: tuple[float, float] = STOP_BAND_M, hold_s: float = HOLD_S) -> dict[str, Any]:
+    """Let ``automaton`` drive in ``world`` (already reset) until the robot reaches the ball, falls,
+    runs out of time or (goal ``"stop"``) has stood still for ``hold_s``.
+
+    Success is reaching the ball (goal ``"reach"``), or standing still with the ball ``stop_band_m``
+    away (goal ``"stop"``); ``time_s`` is when the run ended.
+    """
+    if goal not in GOALS:
+        raise ValueError(f"goal must be one of {GOALS}, got {goal!r}")
     fallen = getattr(world, "fallen", lambda: False)
+    still_s = 0.0
     automaton.start(world)
-    while world.time_s < time_limit_s - 1e-9 and not world.reached() and not fallen():
+    while world.time_s < time_limit_s - 1e-9 and not world.reached() and not fallen() and still_s < hold_s - 1e-9:
         automaton.pulse(world)
         world.tick()
+        if goal == "stop":
+            still_s = still_s + world.tick_s if isinstance(active_leaf(automaton), Stop) else 0.0
     automaton.stop(world)
-    return {**worlds.outcome(world), "time_s": round(world.time_s, 3)}
+    out = {**worlds.outcome(world), "time_s": round(world.time_s, 3)}
+    if goal == "reach":
+        out["success"] = out["reached"] and not out["fell"]
+    else:
+        low, high = stop_band_m
+        out["success"] = still_s >= hold_s - 1e-9 and not out["fell"] and low < out["final_distance_m"] < high
+    return out
 
 
-def _trial(seed: int, *, library: str, name: str, world: Mapping[str, Any], start: Any, time_limit_s: float) -> dict[str, Any]:
+def _trial(seed: int, *, library: str, name: str, world: Mapping[str, Any], start: Any, **run: Any) -> dict[str, Any]:
     w = _world(world)
     worlds.reset(w, seed=seed, start=start)
-    return {"seed": seed, **run_episode(Library(library).load(name), w, time_limit_s=time_limit_s)}
+    return {"seed": seed, **run_episode(Library(library).load(name), w, **run)}
 
 
 def _median(values: Sequence[float]) -> float | None:
@@ -55,11 +88,17 @@ def _median(values: Sequence[float]) -> float | None:
 
 
 def evaluate(library: str, name: str, *, world: Mapping[str, Any], starts: Sequence[Any] = (1, 2, 3), trials: int = 10,
-             time_limit_s: float = 120.0, seed: int = 0, n_jobs: int = -1, progress: bool = True) -> dict[str, Any]:
-    """Run ``trials`` seeded trials from each start; returns the figures and every trial.
+             time_limit_s: float = 120.0, goal: str = "reach", stop_band_m: tuple[float, float] = STOP_BAND_M,
+             seed: int = 0, n_jobs: int = -1, progress: bool = True) -> dict[str, Any]:
+    """Run ``trials`` seeded trials from each start (see :func:`run_episode`); returns the figures and every trial.
 
     Trial ``i`` from every start uses seed ``seed + i``.
     """
+    if goal not in GOALS:
+        raise ValueError(f"goal must be one of {GOALS}, got {goal!r}")
+    low, high = stop_band_m
+    if not 0 <= low < high:
+        raise ValueError(f"stop band must be 0 <= min < max metres, got {stop_band_m!r}")
     world = worlds.check_spec(world)
     starts = [worlds.check_start(s, "starts") for s in starts]
     if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
@@ -72,16 +111,18 @@ def evaluate(library: str, name: str, *, world: Mapping[str, Any], starts: Seque
     for start in starts:
         label = worlds.start_label(start)
         results = run_trials(_trial, trials, seed=seed, n_jobs=n_jobs, progress=progress, description=f"start {label}",
-                             library=str(library), name=name, world=world, start=start, time_limit_s=time_limit_s)
-        times = [r["time_s"] for r in results if r["reached"]]
-        per_start[label] = {"start": start, "n_trials": trials, "n_reached": len(times), "success_rate": len(times) / trials,
-                            "median_time_s": _median(times), "n_fell": sum(r["fell"] for r in results),
+                             library=str(library), name=name, world=world, start=start, time_limit_s=time_limit_s, goal=goal,
+                             stop_band_m=(low, high))
+        times = [r["time_s"] for r in results if r["success"]]
+        per_start[label] = {"start": start, "n_trials": trials, "n_success": len(times), "success_rate": len(times) / trials,
+                            "median_time_s": _median(times), "n_reached": sum(r["reached"] for r in results),
+                            "n_fell": sum(r["fell"] for r in results),
                             "median_final_distance_m": _median([r["final_distance_m"] for r in results])}
         rows += [{"start": label, "trial": i, **r} for i, r in enumerate(results)]
-    reached = [r["time_s"] for r in rows if r["reached"]]
-    return {"name": name, "library": str(library), "world": world, "trials_per_start": trials, "time_limit_s": time_limit_s,
-            "seed": seed, "success_rate": len(reached) / len(rows), "median_time_s": _median(reached),
-            "per_start": per_start, "wall_time_s": round(time.perf_counter() - t0, 2), "trials": rows}
+    times = [r["time_s"] for r in rows if r["success"]]
+    return {"name": name, "library": str(library), "world": world, "goal": goal, **({"stop_band_m": [low, high]} if goal == "stop" else {}),
+            "trials_per_start": trials, "time_limit_s": time_limit_s, "seed": seed, "success_rate": len(times) / len(rows),
+            "median_time_s": _median(times), "per_start": per_start, "wall_time_s": round(time.perf_counter() - t0, 2), "trials": rows}
 
 
 def write_results(figures: Mapping[str, Any], out_dir: str | Path) -> dict[str, str]:
@@ -90,7 +131,7 @@ def write_results(figures: Mapping[str, Any], out_dir: str | Path) -> dict[str, 
     out.mkdir(parents=True, exist_ok=True)
     paths = {"json": out / "trials.json", "csv": out / "trials.csv", "png": out / "time_to_reach.png"}
     write_atomic(paths["json"], json.dumps(figures, indent=1, allow_nan=False) + "\n")
-    columns = ["start", "trial", "seed", "reached", "time_s", "fell", "final_distance_m"]
+    columns = ["start", "trial", "seed", "success", "time_s", "reached", "fell", "final_distance_m"]
     buffer = io.StringIO(newline="")
     writer = csv.DictWriter(buffer, fieldnames=columns, extrasaction="ignore")
     writer.writeheader()
@@ -112,11 +153,11 @@ def plot(figures: Mapping[str, Any], path: str | Path) -> None:
     fig, axes = plt.subplots(1, len(labels), figsize=(3.2 * len(labels), 2.8), sharey=True, squeeze=False)
     top = max(1, figures["trials_per_start"])
     for ax, label in zip(axes[0], labels):
-        times = [r["time_s"] for r in figures["trials"] if r["start"] == label and r["reached"]]
+        times = [r["time_s"] for r in figures["trials"] if r["start"] == label and r["success"]]
         ax.hist(times, bins=12, range=(0, min(limit, max([60.0, *times]))), color="tab:orange", edgecolor="black")
         stats = figures["per_start"][label]
-        ax.set_title(f"Position {label}: {stats['n_reached']}/{stats['n_trials']} reached", fontsize=9)
-        ax.set_xlabel("time to reach (s)")
+        ax.set_title(f"Position {label}: {stats['n_success']}/{stats['n_trials']} {'reached' if figures['goal'] == 'reach' else 'stopped'}", fontsize=9)
+        ax.set_xlabel("time to reach (s)" if figures["goal"] == "reach" else "time to stop (s)")
         ax.set_ylim(0, top)
     axes[0][0].set_ylabel("runs")
     fig.suptitle(f"{figures['name']} ({figures['world']['kind']} world)", fontsize=10)

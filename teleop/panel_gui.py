@@ -25,6 +25,7 @@ class Controls:
 
     def __init__(self, server, enqueue: Callable[..., None], *, behaviours: list[str], features: list[str]) -> None:
         self.server, self.gui, self.enqueue = server, server.gui, enqueue
+        self._state_buttons: list[Any] = []
         gui = self.gui
         gui.configure_theme(control_width="large")
         self.status = gui.add_markdown("Starting…")
@@ -32,47 +33,66 @@ class Controls:
             self.resume_md = gui.add_markdown("")
             gui.add_button("Resume it", color="green").on_click(lambda _: enqueue("resume"))
             gui.add_button("Start a new session").on_click(lambda _: enqueue("fresh"))
-        self.diagram = gui.add_html("")
         with gui.add_folder("Drive (the WiiMote)"):
-            self.drive = gui.add_folder("States", expand_by_default=True)
-            self.mode = gui.add_button_group("Mode (T)", ["train", "test"])
-            self.mode.on_click(lambda e: enqueue(e.target.value))
-            gui.add_command("Switch train/test", hotkey="T").on_trigger(lambda _: enqueue("toggle"))
-            self._button("Undo last directive (U)", "undo", "U")
-            self._button("That was wrong (W)", "wrong", "W", color="red")
-            self.blame_md = gui.add_markdown("", visible=False)
-            self.accept_blame = gui.add_button("Drop the suggested examples", visible=False, color="orange")
-            self.accept_blame.on_click(lambda _: enqueue("forget"))
-        with gui.add_folder("New automaton"):
-            self.name = gui.add_text("Name", "ball_servo")
-            self.states = gui.add_text("States (name=behaviour)", DEFAULT_STATES)
-            self.behaviour = gui.add_dropdown("Behaviour", behaviours, initial_value=behaviours[0])
-            self.state_name = gui.add_text("State name", "")
-            gui.add_button("Add this state").on_click(lambda _: self._add_state())
-            self.features = {f: gui.add_checkbox(f, f in ("ball_x", "ball_visible")) for f in features}
-            gui.add_button("Create", color="green").on_click(lambda _: enqueue(
-                "create", name=self.name.value, states=self.states.value,
-                features=[f for f, box in self.features.items() if box.value]))
+            self._drive()
+        self.diagram = gui.add_html("")
         with gui.add_folder("Simulation"):
-            self.start = gui.add_dropdown("Start pose", ["1", "2", "3"], initial_value="1")
-            self._button("Reset to start pose (R)", "reset", "R", start=lambda: int(self.start.value))
-            self.pause = self._button("Pause / resume (P)", "pause", "P")
-            self.speed = gui.add_slider("Speed (× real time)", 0.25, 4.0, 0.25, 1.0)
-            self.speed.on_update(lambda _: enqueue("speed", factor=self.speed.value))
-            self.follow = gui.add_checkbox("Camera follows the robot", True)
-        with gui.add_folder("Library"):
-            self.save = self._button("Save to library", "save", None)
-            self.entries = gui.add_dropdown("Automata", ["(empty)"])
-            self._button("Load to test", "load", None, name=lambda: self.entries.value, purpose="test")
-            self._button("Load to train further", "load", None, name=lambda: self.entries.value, purpose="train")
-            self._button("Delete", "delete", None, name=lambda: self.entries.value)
-            self._button("Download library file", "download", None, client=True)
-            upload = gui.add_upload_button("Upload library file", mime_type="application/json")
-            upload.on_upload(lambda _: enqueue("upload", filename=upload.value.name, content=upload.value.content))
-            self.library_md = gui.add_markdown("")
-        self.live = gui.add_folder("Features (last 10 s)")
-        self.cameras = gui.add_folder("Cameras")
-        self._state_buttons: list[Any] = []
+            self._simulation()
+        side = gui.add_panel()  # a second column, so the controls above need no scrolling
+        with side.add_tab("Live"):
+            self.live = gui.add_folder("Features (last 10 s)")
+            self.cameras = gui.add_folder("Cameras")
+        with side.add_tab("Library"):
+            self._library()
+        with side.add_tab("New automaton"):
+            self._new_automaton(behaviours, features)
+        side.dock_left()
+        side.set_width(380)
+
+    def _drive(self) -> None:
+        gui, enqueue = self.gui, self.enqueue
+        self.drive = gui.add_folder("States")
+        self.mode = gui.add_button_group("Mode (T)", ["train", "test"])
+        self.mode.on_click(lambda e: enqueue(e.target.value))
+        gui.add_command("Switch train/test", hotkey="T").on_trigger(lambda _: enqueue("toggle"))
+        self._button("Undo last directive (U)", "undo", "U")
+        self._button("That was wrong (W)", "wrong", "W", color="red")
+        self.blame_md = gui.add_markdown("", visible=False)
+        self.accept_blame = gui.add_button("Drop the suggested examples", visible=False, color="orange")
+        self.accept_blame.on_click(lambda _: enqueue("forget"))
+
+    def _simulation(self) -> None:
+        gui = self.gui
+        self.start = gui.add_dropdown("Start pose", ["1", "2", "3"], initial_value="1")
+        self._button("Reset to start pose (R)", "reset", "R", start=lambda: int(self.start.value))
+        self._button("Pause / resume (P)", "pause", "P")
+        self.speed = gui.add_slider("Speed (× real time)", 0.25, 4.0, 0.25, 1.0)
+        self.speed.on_update(lambda _: self.enqueue("speed", factor=self.speed.value))
+        self.follow = gui.add_checkbox("Camera follows the robot", True)
+
+    def _library(self) -> None:
+        gui = self.gui
+        self.save = self._button("Save to the library", "save", None)
+        self.entries = gui.add_dropdown("Automata", ["(empty)"])
+        self._button("Load to test", "load", None, name=lambda: self.entries.value, purpose="test")
+        self._button("Load to train further", "load", None, name=lambda: self.entries.value, purpose="train")
+        self._button("Delete", "delete", None, name=lambda: self.entries.value)
+        self._button("Download library file", "download", None, client=True)
+        upload = gui.add_upload_button("Upload library file", mime_type="application/json")
+        upload.on_upload(lambda _: self.enqueue("upload", filename=upload.value.name, content=upload.value.content))
+        self.library_md = gui.add_markdown("")
+
+    def _new_automaton(self, behaviours: list[str], features: list[str]) -> None:
+        gui = self.gui
+        self.name = gui.add_text("Name", "ball_servo")
+        self.states = gui.add_text("States (name=behaviour)", DEFAULT_STATES)
+        self.behaviour = gui.add_dropdown("Behaviour", behaviours, initial_value=behaviours[0])
+        self.state_name = gui.add_text("State name", "")
+        gui.add_button("Add this state").on_click(lambda _: self._add_state())
+        self.features = {f: gui.add_checkbox(f, f in ("ball_x", "ball_visible")) for f in features}
+        gui.add_button("Create", color="green").on_click(lambda _: self.enqueue(
+            "create", name=self.name.value, states=self.states.value,
+            features=[f for f, box in self.features.items() if box.value]))
 
     def _button(self, label: str, op: str, hotkey: str | None, *, color: str | None = None, client: bool = False, **args):
         """A button (and a hotkey command) that enqueues ``op``; callable ``args`` are read on click."""

@@ -28,11 +28,11 @@ def test_eval_json_has_success_rate_median_time_and_per_start(trained, tmp_path,
     assert set(figures) >= {"success_rate", "median_time_s", "per_start", "wall_time_s", "files"}
     assert list(figures["per_start"]) == ["1", "2", "3"]
     for stats in figures["per_start"].values():
-        assert set(stats) >= {"n_trials", "n_reached", "success_rate", "median_time_s", "n_fell", "median_final_distance_m"}
+        assert set(stats) >= {"n_trials", "n_success", "n_reached", "success_rate", "median_time_s", "n_fell", "median_final_distance_m"}
         assert stats["n_trials"] == 3
     assert 0 <= figures["success_rate"] <= 1 and (figures["median_time_s"] is None or 0 < figures["median_time_s"] <= 60)
     rows = list(csv.DictReader(open(out / "trials.csv")))
-    assert len(rows) == 9 and set(rows[0]) == {"start", "trial", "seed", "reached", "time_s", "fell", "final_distance_m"}
+    assert len(rows) == 9 and set(rows[0]) == {"start", "trial", "seed", "success", "time_s", "reached", "fell", "final_distance_m"}
     assert [r["seed"] for r in rows[:3]] == ["4", "5", "6"]
     assert json.loads((out / "trials.json").read_text())["trials"][0]["start"] == "1"
     assert (out / "time_to_reach.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -63,3 +63,19 @@ def test_bad_starts_and_names_fail_with_one_line(trained, capsys):
     assert "--param: expected KEY=VALUE, got 'tick_s'" in capsys.readouterr().err
     assert parse_starts("1,3") == [1, 3]
     assert parse_starts("0.5,1,0;1,1,0") == [[0.5, 1.0, 0.0], [1.0, 1.0, 0.0]]
+
+
+def test_the_stop_goal_counts_standing_still_short_of_the_ball(tmp_path, capsys):
+    from hfa.cli import main
+
+    lib = tmp_path / "library.json"
+    record("approach-and-stop", world={"kind": "toy", "params": {}}, library=lib)
+    args = ["eval", "approach_and_stop", "--library", str(lib), "--world", "toy", "--trials", "1", "--jobs", "1", "--json"]
+    assert main(args + ["--goal", "stop"]) == 0
+    stop = json.loads(capsys.readouterr().out)
+    assert stop["goal"] == "stop" and stop["success_rate"] == 1.0
+    assert all(0.15 < s["median_final_distance_m"] < 0.40 and s["median_time_s"] < 60 for s in stop["per_start"].values())
+    assert main(args + ["--goal", "stop", "--stop-band", "0.30,0.40"]) == 0
+    assert json.loads(capsys.readouterr().out)["success_rate"] < 1.0
+    assert main(args + ["--time-limit", "30"]) == 0  # it never reaches the ball: it stops short
+    assert json.loads(capsys.readouterr().out)["success_rate"] == 0.0
