@@ -421,7 +421,7 @@ class ClassifierSystem(BaseEstimator):
         if self.inhibition_threshold is None:
             return None
         strength = self.strength_
-        return strength >= self.inhibition_threshold * float(strength.sum()) / self.n_classifiers
+        return strength >= self.inhibition_threshold * float(np.add.reduce(strength)) / self.n_classifiers
 
     def match(self, message_list: MessageList, active: np.ndarray | None = None) -> MatchSet:
         """Match every (active) classifier against every message in one vectorised expression.
@@ -578,7 +578,7 @@ class ClassifierSystem(BaseEstimator):
         # matching[j, w]: message j matches a condition of winner w (take: fancy indexing is slower)
         both = match_set.hits.reshape(len(message_list), 2, self.n_classifiers).take(winners, axis=2)
         matching = both[:, 0] | both[:, 1]
-        share = bids / matching.sum(axis=0)
+        share = bids / np.add.reduce(matching, axis=0, dtype=np.float64)
         for j, posters in enumerate(message_list.posters, start=n_environment):
             if posters:
                 payment = sum(share[matching[j]].tolist())
@@ -650,7 +650,7 @@ class ClassifierSystem(BaseEstimator):
         (k = ``energy_window``); the window restarts after every GA call.
         """
         energy = self._energy
-        energy.append(float(self.strength_.sum()))
+        energy.append(float(np.add.reduce(self.strength_)))
         if len(energy) > 2 * self.energy_window:
             del energy[0]
         return is_steady_state(energy, self.energy_window)
@@ -778,21 +778,22 @@ class ClassifierSystem(BaseEstimator):
             return None
         parent = int(self._mutespec_var.argmax())
         variance = float(self._mutespec_var[parent])
-        if variance <= 0.0 or variance < self.mutespec_threshold * float(self._reward_var.sum()) / self._n_varied:
+        if variance <= 0.0 or variance < self.mutespec_threshold * float(np.add.reduce(self._reward_var)) / self._n_varied:
             return None
-        care = self.care_[:, parent].copy()
-        hashes = [(c, b) for c in (0, 1) for b in range(self.message_length) if not (int(care[c]) >> b) & 1]
-        condition, bit = hashes[int(self.rng_.integers(0, len(hashes)))]
+        n = self.n_classifiers
+        care = [int(self._care[parent]), int(self._care[parent + n])]
+        value = [int(self._value[parent]), int(self._value[parent + n])]
+        hashes = [(c, b) for c in (0, 1) for b in range(self.message_length) if not (care[c] >> b) & 1]
+        condition, bit = hashes[int(self._uniform() * len(hashes))]
         care[condition] |= 1 << bit
-        value = np.repeat(self.value_[:, parent, None], 2, axis=1)
-        value[condition, 1] |= 1 << bit
-        strength = self.strength_.copy()
-        strength[parent] = np.inf
-        rows = np.argpartition(strength, 1)[:2]
-        parent_strength = self.strength_[parent]
-        self._write(rows, np.repeat(care[:, None], 2, axis=1), value, np.repeat(self.action_[parent], 2),
-                    parent_strength)
-        self._refresh(np.array([parent]))
+        with_one = value.copy()
+        with_one[condition] |= 1 << bit
+        strength = self.strength_
+        weakest = sorted(np.argpartition(strength, 2)[:3].tolist(), key=strength.__getitem__)
+        rows = np.array([r for r in weakest if r != parent][:2])
+        self._write(rows, np.array([care, care]).T, np.array([value, with_one]).T,
+                    np.full(2, self.action_[parent]), strength[parent])
+        self._refresh_few([parent])
         self.n_mutespec_ += 1
         return parent
 
