@@ -115,19 +115,19 @@ class Controls:
         self.states.value = f"{text}, {name}={self.behaviour.value}" if text else f"{name}={self.behaviour.value}"
 
     def set_states(self, states: tuple[str, ...]) -> None:
-        """One button per state, with its hotkey (rebuilt when the automaton changes)."""
+        """One button per state and a row for the flag states, with hotkeys (rebuilt for a new automaton)."""
         for handle in self._state_buttons:
             handle.remove()
-        self._state_buttons = []
         user = [s for s in states if s not in FLAG_KEYS]
         keys = {s: str(i + 1) for i, s in enumerate(user[:9])} | FLAG_KEYS
         with self.drive:
-            for s in [*user, *FLAG_KEYS]:
-                key = keys.get(s)
-                button = self.gui.add_button(f"{s} ({key})" if key else s, color="blue" if s in user else None)
-                button.on_click(lambda _, s=s: self.enqueue("direct", state=s))
-                self._state_buttons.append(button)
-                if key:
-                    command = self.gui.add_command(f"Go to {s}", hotkey=key)
-                    command.on_trigger(lambda _, s=s: self.enqueue("direct", state=s))
-                    self._state_buttons.append(command)
+            self._state_buttons = [self.gui.add_button(f"{s} ({keys[s]})" if s in keys else s) for s in user]
+            flags = self.gui.add_button_group("Flags", [f"{s} ({k})" for s, k in FLAG_KEYS.items()])
+        for button, s in zip(self._state_buttons, user):
+            button.on_click(lambda _, s=s: self.enqueue("direct", state=s))
+        flags.on_click(lambda e: self.enqueue("direct", state=e.target.value.split(" ")[0]))
+        self._state_buttons.append(flags)
+        for s, key in keys.items():
+            command = self.gui.add_command(f"Go to {s}", hotkey=key)
+            command.on_trigger(lambda _, s=s: self.enqueue("direct", state=s))
+            self._state_buttons.append(command)

@@ -47,6 +47,12 @@ HISTORY_TICKS = 64
 """How many past observations a session keeps (what a demonstrator with a reaction delay sees)."""
 
 
+def choices(world: World, library: str | Path | None = None) -> dict[str, list]:
+    """What a new session may be made of: atomic behaviours, the library's automata, the world's features."""
+    return {"atomic": sorted(ATOMIC), "automata": Library(library).names() if library is not None else [],
+            "features": [f.to_dict() for f in world.features]}
+
+
 def _state_ref(name: str, ref: Any) -> dict[str, str]:
     if isinstance(ref, str):
         ref = {"atomic": ref}

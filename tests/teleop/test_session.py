@@ -7,6 +7,7 @@ import pytest
 
 from hfa.library import Library
 from teleop import Session, SessionError
+from teleop.session import choices
 from teleop.clock import RealtimeClock
 from teleop.demonstrators import ExpertDemonstrator
 from teleop.recording import BALL_SERVO_FEATURES
@@ -128,6 +129,9 @@ def test_bad_choices_are_refused_with_what_is_known(library):
 def test_a_sub_automaton_from_the_library_becomes_a_state(session, library):
     session.direct("forwardL")
     session.save()
+    offer = choices(session.world, library)
+    assert offer["automata"] == ["servo"] and {"turn_left", "stop"} <= set(offer["atomic"])
+    assert [f["name"] for f in offer["features"]] == ["ball_x", "ball_size", "ball_visible"]
     top = Session(make_world(TOY), name="top", states={"servo": {"automaton": "servo"}, "stop": "stop"}, features=["ball_size"], library=library)
     assert top.records[0]["uses"].keys() == {"servo"}
     top.direct("servo")
