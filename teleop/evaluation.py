@@ -154,7 +154,7 @@ def plot(figures: Mapping[str, Any], path: str | Path) -> None:
     top = max(1, figures["trials_per_start"])
     for ax, label in zip(axes[0], labels):
         times = [r["time_s"] for r in figures["trials"] if r["start"] == label and r["success"]]
-        ax.hist(times, bins=12, range=(0, min(limit, max([60.0, *times]))), color="tab:orange", edgecolor="black")
+        ax.hist(times, bins=24, range=(0, min(limit, max([60.0, *times]))), color="tab:orange", edgecolor="black")
         stats = figures["per_start"][label]
         ax.set_title(f"Position {label}: {stats['n_success']}/{stats['n_trials']} {'reached' if figures['goal'] == 'reach' else 'stopped'}", fontsize=9)
         ax.set_xlabel("time to reach (s)" if figures["goal"] == "reach" else "time to stop (s)")

@@ -255,6 +255,14 @@ class Panel:
         self.library.upload(filename, content)
 
 
+def exposure_warning(host: str, port: int) -> str | None:
+    """The warning for listening beyond loopback: the panel has no authentication."""
+    if host in LOOPBACK:
+        return None
+    return (f"warning: the panel has no authentication; anyone who can reach {host}:{port} can drive the robot "
+            "and change the library")
+
+
 def main(*, host: str = "127.0.0.1", port: int = 8080, library: str = "hfa-library.json", journal: str | None = None,
          world: str = "humanoid", seed: int = 0) -> int:
     """Serve the panel until interrupted (Ctrl-C or SIGTERM)."""
@@ -262,9 +270,9 @@ def main(*, host: str = "127.0.0.1", port: int = 8080, library: str = "hfa-libra
 
     from teleop.worlds import make_world
 
-    if host not in LOOPBACK:
-        print(f"warning: the panel has no authentication; anyone who can reach {host}:{port} can drive the robot "
-              "and change the library", file=sys.stderr)
+    warning = exposure_warning(host, port)
+    if warning:
+        print(warning, file=sys.stderr)
     library_path = Path(library).absolute()
     journal_path = Path(journal) if journal else library_path.with_name(library_path.stem + ".journal.jsonl")
     spec = {"kind": world, "params": {}}
