@@ -42,7 +42,7 @@ class GaitParams:
     """Forward travel of a sole relative to the hips during one ground phase."""
     turn_step_rad: float = 0.13
     """Turn of a sole relative to the hips during one ground phase (positive: the robot turns left)."""
-    ramp_s: float = 0.4
+    ramp_s: float = 0.6
     """Time for the amplitude, step length or turn to go from zero to full."""
     gyro_roll_gain: float = 0.03
     """Ankle-roll target offset per torso roll rate (rad per rad/s): damps rocking."""
