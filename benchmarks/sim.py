@@ -1,6 +1,6 @@
 """``hfa bench sim``: speed of the simulated KHR-3HV and what its gait achieves.
 
-Figures (medians over ``repeats``; each repeat uses its own seed with servo and IMU noise on):
+Figures (medians over ``repeats``, each repeat with its own seed; the default robot, noise off):
 
 - ``rtf_physics``: simulated / wall seconds of the physics alone (servo motors latched, robot
   standing), the baseline for ``rtf_gait``: physics plus the robot's side (gait, link, servos, IMU)
@@ -9,7 +9,8 @@ Figures (medians over ``repeats``; each repeat uses its own seed with servo and 
 - ``forward_speed_m_s``, ``lateral_drift_m_per_2m``: walking straight until 2 m are covered.
 - ``turn_rate_deg_s``: the slower of turning left and turning right, steady state.
 - ``soak_falls``: falls (detected by the IMU, robot reset where it fell) in ``soak_s`` simulated
-  seconds of random commands held 0.5-5 s, summed over the repeats.
+  seconds of random commands held 0.5-5 s, summed over the repeats (one 10-minute soak each);
+  ``soak_falls_servo_noise``: the same with servo and IMU noise on.
 - ``rtf_vision`` and its companions come from :func:`benchmarks.sim_vision.rtf_vision`.
 
 :func:`real_time_factors` times any number of simulated seconds with a per-step callback, for
@@ -36,7 +37,7 @@ TURN_S = 8.0
 SETTLE_S = 2.0
 
 
-def robot_on_plane(seed: int | None, *, servo_noise: bool = True) -> tuple[int, Robot]:
+def robot_on_plane(seed: int | None, *, servo_noise: bool = False) -> tuple[int, Robot]:
     """A fresh headless client with a ground plane and a standing robot."""
     client = p.connect(p.DIRECT)
     p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client), physicsClientId=client)
@@ -131,8 +132,8 @@ def _rtfs(seed: int) -> dict:
         p.disconnect(client)
 
 
-def _soak(seed: int) -> int:
-    client, robot = robot_on_plane(seed)
+def _soak(seed: int, servo_noise: bool) -> int:
+    client, robot = robot_on_plane(seed, servo_noise=servo_noise)
     try:
         switcher = _switcher(robot, seed)
         _advance(client, robot, SOAK_S, switcher)
@@ -149,7 +150,7 @@ def run(*, repeats: int = 5, progress: bool = True) -> dict:
         left, right = _turn_rate_deg_s(k, Motion.LEFT), _turn_rate_deg_s(k, Motion.RIGHT)
         rows.append({**_rtfs(k), "forward_speed_m_s": speed, "lateral_drift_m_per_2m": drift,
                      "turn_rate_deg_s": min(left, right), "turn_left_deg_s": left, "turn_right_deg_s": right,
-                     "falls": _soak(k)})
+                     "falls": _soak(k, False), "falls_noisy": _soak(k, True)})
 
     def median(key: str) -> float:
         return statistics.median(r[key] for r in rows)
@@ -166,6 +167,7 @@ def run(*, repeats: int = 5, progress: bool = True) -> dict:
         "turn_left_deg_s": round(median("turn_left_deg_s"), 1),
         "turn_right_deg_s": round(median("turn_right_deg_s"), 1),
         "soak_falls": int(sum(r["falls"] for r in rows)),
+        "soak_falls_servo_noise": int(sum(r["falls_noisy"] for r in rows)),
         "soak_s": SOAK_S * repeats,
         "physics_dt_s": Robot.physics_dt,
     }
