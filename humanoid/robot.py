@@ -129,6 +129,8 @@ class Robot:
 
     def reset_pose(self, x: float, y: float, yaw: float) -> None:
         """Stand the robot at (x, y) facing ``yaw``, soles on the ground z = 0, servos at the standing posture."""
+        if not all(np.isfinite(v) for v in (x, y, yaw)):
+            raise ValueError(f"reset_pose needs finite x, y, yaw; got {(x, y, yaw)!r}")
         p = self._p
         self.gait.reset()
         targets = self.gait.joint_targets()

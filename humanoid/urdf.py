@@ -17,6 +17,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+from hfa.files import write_atomic
 from humanoid.params import KHR3HV, BodyParams, check
 
 LEG_JOINTS = ("hip_yaw", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
@@ -135,20 +136,7 @@ def urdf_xml(params: BodyParams = KHR3HV) -> str:
 
 def write_urdf(path: str | os.PathLike, params: BodyParams = KHR3HV) -> Path:
     """Write the URDF atomically (temporary file, fsync, rename) and return its path."""
-    path = Path(path)
-    text = urdf_xml(params)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return write_atomic(path, urdf_xml(params))
 
 
 def urdf_path(params: BodyParams = KHR3HV) -> Path:

@@ -101,3 +101,14 @@ def _trajectory(seed):
 def test_the_same_seed_gives_the_same_trajectory():
     np.testing.assert_array_equal(_trajectory(5), _trajectory(5))
     assert not np.array_equal(_trajectory(5), _trajectory(6))
+
+
+def test_bad_commands_and_poses_are_refused():
+    client, robot = _robot_on_plane(seed=0)
+    try:
+        with pytest.raises(ValueError, match="finite"):
+            robot.reset_pose(float("nan"), 0.0, 0.0)
+        with pytest.raises(ValueError, match="fly"):
+            robot.locomote("fly")
+    finally:
+        p.disconnect(client)

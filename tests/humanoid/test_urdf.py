@@ -60,3 +60,19 @@ def test_bad_parameters_are_refused_by_name():
         urdf_xml(dataclasses.replace(KHR3HV, foot_size_m=(0.1, -0.05, 0.01)))
     with pytest.raises(TypeError):
         urdf_xml({"thigh_length_m": 0.07})
+
+
+def test_write_urdf_writes_a_file_both_simulators_load(tmp_path):
+    import pybullet as p
+
+    from humanoid import write_urdf
+
+    path = write_urdf(tmp_path / "robot.urdf")
+    assert Kinematics(path).mass_kg == pytest.approx(Kinematics(urdf_path()).mass_kg)
+    client = p.connect(p.DIRECT)
+    try:
+        body = p.loadURDF(str(path), physicsClientId=client)
+        assert p.getNumJoints(body, physicsClientId=client) == 22  # 18 servos and 4 fixed frames
+    finally:
+        p.disconnect(client)
+    assert [f.name for f in tmp_path.iterdir()] == ["robot.urdf"]
