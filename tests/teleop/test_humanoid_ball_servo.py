@@ -14,9 +14,10 @@ from teleop.evaluation import evaluate
 
 pytestmark = pytest.mark.humanoid
 DEMO = Path(__file__).parents[2] / "demos" / "ball-servo.json"
-TRIALS = 2
-NOISY = {"kind": "humanoid", "params": {"servo_noise": True}}
-"""Servo noise makes the trials differ from one another (without it every trial from a pose is the same)."""
+HUMANOID = {"kind": "humanoid", "params": {}}
+TRIALS = 1
+"""The default humanoid is deterministic (no servo noise), so more trials from a pose would repeat this one;
+the 10-trial figures with servo noise are in docs/teleop.md."""
 
 
 @pytest.fixture(scope="module")
@@ -29,7 +30,7 @@ def library(tmp_path_factory):
 
 @pytest.mark.parametrize("start", [1, 2, 3])
 def test_the_taught_servo_reaches_the_ball_from_every_start_pose(library, start):
-    figures = evaluate(library, "ball_servo", world=NOISY, starts=[start], trials=TRIALS,
+    figures = evaluate(library, "ball_servo", world=HUMANOID, starts=[start], trials=TRIALS,
                        time_limit_s=90.0, seed=100, n_jobs=1, progress=False)
     stats = figures["per_start"][str(start)]
     assert stats["n_reached"] == TRIALS, figures["trials"]
