@@ -5,9 +5,9 @@ classifiers, 6-bit messages, message list of 1) matches, resolves, auctions and 
 mouse moves, the trainer judges the move and the light moves. ``xcs`` (XCS, Wilson 1995) runs the
 same Chase world through its Scenario interface with the same population bound (300), the same
 6-bit situation and the 16 motor commands as actions. Figures are medians over ``repeats`` runs,
-each run timing ICS, LCS0 and xcs one after the other. Rates are per second of this process's CPU
-time (the machine is shared, so wall-clock rates swing with other people's jobs); the ``_wall``
-keys give the wall-clock rates of the same runs.
+each run timing ICS, LCS0 and xcs one after the other. A run's rate is that of its fastest chunk
+in CPU seconds of this process (the machine is shared, so wall-clock rates swing with other
+people's jobs); the ``_wall`` keys give the wall-clock rates of all chunks of the same runs.
 """
 
 from __future__ import annotations
@@ -25,16 +25,24 @@ from shaping.chase import ChaseTrainer, ChaseWorld
 
 N_CLASSIFIERS = 300
 WARMUP_CYCLES = 1000
-TIMED_CYCLES = 5000
+N_CHUNKS = 10
+CHUNK_CYCLES = 500
 XCS_WARMUP_STEPS = 1500
-XCS_TIMED_STEPS = 1000
+XCS_CHUNK_STEPS = 100
 
 
-def _rates(n: int, run) -> tuple[float, float]:
-    """(per CPU second, per wall-clock second) of ``n`` iterations done by ``run()``."""
-    cpu, wall = time.process_time(), time.perf_counter()
-    run()
-    return n / (time.process_time() - cpu), n / (time.perf_counter() - wall)
+def _rates(run_chunk, chunk: int) -> tuple[float, float]:
+    """(fastest of N_CHUNKS chunks per CPU second, all chunks per wall-clock second).
+
+    The fastest chunk is the estimate least disturbed by other jobs on the shared machine, as
+    timeit recommends the minimum of repeated timings.
+    """
+    best, wall = 0.0, time.perf_counter()
+    for _ in range(N_CHUNKS):
+        cpu = time.process_time()
+        run_chunk()
+        best = max(best, chunk / max(time.process_time() - cpu, 1e-9))
+    return best, chunk * N_CHUNKS / (time.perf_counter() - wall)
 
 
 def _shaping_cycles_per_s(lcs: ClassifierSystem, seed: int) -> tuple[float, float]:
@@ -49,7 +57,7 @@ def _shaping_cycles_per_s(lcs: ClassifierSystem, seed: int) -> tuple[float, floa
             lcs.step(world.sense(), execute)
 
     cycles(WARMUP_CYCLES)  # let the population and the match sets reach working size
-    return _rates(TIMED_CYCLES, lambda: cycles(TIMED_CYCLES))
+    return _rates(lambda: cycles(CHUNK_CYCLES), CHUNK_CYCLES)
 
 
 class _StimulusResponse:
@@ -78,7 +86,7 @@ def _sr_cycles_per_s(seed: int) -> tuple[float, float]:
             lcs.step(task.sense(), task.execute)
 
     cycles(WARMUP_CYCLES)
-    return _rates(TIMED_CYCLES, lambda: cycles(TIMED_CYCLES))
+    return _rates(lambda: cycles(CHUNK_CYCLES), CHUNK_CYCLES)
 
 
 def _xcs_steps_per_s(seed: int, task: str) -> tuple[float, float]:
@@ -125,8 +133,7 @@ def _xcs_steps_per_s(seed: int, task: str) -> tuple[float, float]:
     warmup = Steps(sense, execute, XCS_WARMUP_STEPS)
     model = algorithm.new_model(warmup)
     model.run(warmup, learn=True)
-    timed = Steps(sense, execute, XCS_TIMED_STEPS)
-    return _rates(XCS_TIMED_STEPS, lambda: model.run(timed, learn=True))
+    return _rates(lambda: model.run(Steps(sense, execute, XCS_CHUNK_STEPS), learn=True), XCS_CHUNK_STEPS)
 
 
 def run(*, repeats: int = 5, progress: bool = False) -> dict:
@@ -159,7 +166,7 @@ def run(*, repeats: int = 5, progress: bool = False) -> dict:
         "cycles_per_s_wall": round(median(ics, 1)),
         "xcs_steps_per_s_wall": round(median(xcs_sr, 1)),
         "ratio_vs_xcs_wall": round(median(ics, 1) / median(xcs_sr, 1), 1),
-        "clock": "process CPU time (wall-clock in *_wall)",
+        "clock": "fastest chunk, process CPU time (all chunks, wall-clock, in *_wall)",
         "repeats": repeats,
         "cpu_count": os.cpu_count(),
     }
