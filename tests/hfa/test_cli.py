@@ -58,14 +58,21 @@ def test_a_minimal_hand_written_file_is_listed_and_shown(tmp_path, capsys):
     ('{"format_version": 9, "automata": {}}', "format_version"),
     ('{"format_version": 1, "automata": {"a": {"states": {"s": {"behavior": {"automaton": "a"}}}}}}', "recursion refused, cycle a -> a"),
 ])
-def test_validate_a_bad_file_exits_non_zero_with_one_line_and_no_traceback(tmp_path, text, reason):
+def test_validate_a_bad_file_exits_non_zero_with_the_message(tmp_path, capsys, text, reason):
     path = tmp_path / "bad.json"
     path.write_text(text)
+    assert main(["library", "validate", str(path)]) == 1
+    out, err = capsys.readouterr()
+    assert out == "" and err.startswith(f"hfa library: {path}: ") and reason in err and err.count("\n") == 1
+
+
+def test_the_hfa_command_reports_a_bad_file_without_a_traceback(tmp_path):
+    path = tmp_path / "bad.json"
+    path.write_text('{"format_version": 1, "automata": {"a": {"states": {"s": {"behavior": {"automaton": "a"}}}}}}')
     proc = subprocess.run([*HFA, "library", "validate", str(path)], capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 1
-    assert proc.stdout == ""
+    assert proc.returncode == 1 and proc.stdout == ""
     last = proc.stderr.splitlines()[-1]  # plugins may print banners (pybullet's) before it
-    assert last.startswith(f"hfa library: {path}: ") and reason in last
+    assert last == f"hfa library: {path}: automata.a: recursion refused, cycle a -> a"
     assert "Traceback" not in proc.stderr
 
 
