@@ -148,6 +148,8 @@ class Architecture:
             for child in spec.get("selects", ()):
                 if child not in specs:
                     raise DescriptionError(f"module {name!r}: selects unknown module {child!r}")
+        for name, spec in specs.items():
+            for child in spec.get("selects", ()):
                 if not specs[child].get("upward_bits", 0):
                     raise DescriptionError(f"module {child!r}: selected by {name!r}, so it needs upward_bits >= 1")
         parents: dict[str, str] = {}
@@ -219,8 +221,9 @@ class Architecture:
         first, upward = self.output_bits(spec["name"])
         effector_length = first + upward
         k = max(TAG_BITS + source_bits + payload, TAG_BITS + effector_length)
-        params.update(message_length=k, tag_length=TAG_BITS, effector_length=effector_length,
-                      n_classifiers=spec.get("n_classifiers", n_default),
+        n = spec.get("n_classifiers", n_default)
+        params.setdefault("ga_n_replaced", max(1, n // 10))  # m = 10% of |CS| whatever the module's size
+        params.update(message_length=k, tag_length=TAG_BITS, effector_length=effector_length, n_classifiers=n,
                       random_state=np.random.default_rng(seed))
         return ClassifierSystem(**params).reset()
 

@@ -3,9 +3,8 @@
 Shared geometry of every AutonoMouse world (Robot Shaping L237-L264; notes
 ``robot-shaping-ch4_5.md`` §4). Coordinates are pixels, x to the right and y up, headings in
 radians counter-clockwise from +x; a bearing is the angle of an object from the heading, positive
-to the left. The book gives no wheelbase, so the kinematics are chosen to quantise motion into the
-8 directions its Fig. 4.10 counts (see :func:`move`); the eye regions and motor steps are those
-of :mod:`shaping.chase`.
+to the left. The book gives no wheelbase; the kinematics, eye regions and motor steps are those of
+:mod:`shaping.chase` (one wheel step of difference turns the mouse 45°).
 """
 
 from __future__ import annotations

@@ -30,10 +30,12 @@ from shaping.sessions import Session
 from shaping.trainers import ChaseEscapeTrainer, ChaseFeedEscapeTrainer, SearchTrainer
 from shaping.worlds import ChaseEscapeWorld, ChaseFeedEscapeWorld, SearchWorld
 
-LCS_PARAMS = {"effector_fraction": 1.0, "hash_probability": 0.1}
+LCS_PARAMS = {"effector_fraction": 1.0, "hash_probability": 0.1, "life_tax": 0.0005}
 """ClassifierSystem settings of these experiments (see docs/shaping-reproduction.md): S-R tasks
-need no internal messages (L290), and conditions with few ``#`` do not latch onto the previous
-cycle's effector message, which froze switches into repeating their last choice."""
+need no internal messages (L290); conditions with few ``#`` do not latch onto the previous
+cycle's effector message, which froze switches into repeating their last choice; and a tenth of
+the proposed life tax keeps the rules of rare situations alive (at 0.005 they sink under the
+inhibition threshold, and a frozen test session then meets those situations with junk rules)."""
 JUDGE = "intention"
 """Moves are judged against where the objects are when the mouse moves (see shaping.chase)."""
 CURVE_WINDOW = 250
@@ -151,7 +153,7 @@ def chase_escape_trial(seed: int, *, condition: str, cycles: int, test_cycles: i
         policy = holistic(arch, cycles) if condition == "holistic-switch" else modular(arch, basic_cycles=cycles, switch_cycles=cycles)
     session = Session(ChaseEscapeWorld, ChaseEscapeTrainer(judge=JUDGE), arch, seed=seed).train(policy)
     return {"test": session.test(test_cycles).performance(), "curve": windowed(session.curve, CURVE_WINDOW),
-            "phases": session.phases}
+            "learning_tail": float(np.mean(session.curve[-test_cycles:])), "phases": session.phases}
 
 
 def table_4_5(*, runs: int = 8, seed: int = 0, scale: float = 1.0, out_dir: Path, progress: bool = True,
@@ -167,12 +169,17 @@ def table_4_5(*, runs: int = 8, seed: int = 0, scale: float = 1.0, out_dir: Path
             figures[key] = _mean_sd([t["test"].get(key) for t in trials])
         results[condition] = {k: {"mean": m, "sd": s} for k, (m, s) in figures.items()}
         results[condition]["learning_cycles"] = sum(p["cycles"] for p in trials[0]["phases"])
+        results[condition]["learning_tail"] = _mean_sd([t["learning_tail"] for t in trials])[0]
         curves[condition] = mean_curve([t["curve"] for t in trials])
         book = BOOK_TABLE_4_5[condition]
         rows.append([condition, results[condition]["learning_cycles"], *(x for k in ("chase", "escape", "global")
-                     for x in (figures[k][0], figures[k][1], book[("chase", "escape", "global").index(k)]))])
-    headers = ["architecture", "learning cycles", "chasing", "sd", "book", "escaping", "sd", "book", "global", "sd", "book"]
-    files = write_table(out_dir, "table-4.5", headers, rows, f"Test session of {test_cycles} cycles, mean over {runs} runs.")
+                     for x in (figures[k][0], figures[k][1], book[("chase", "escape", "global").index(k)])),
+                     results[condition]["learning_tail"]])
+    headers = ["architecture", "learning cycles", "chasing", "sd", "book", "escaping", "sd", "book", "global", "sd", "book",
+               "global, last learning cycles"]
+    files = write_table(out_dir, "table-4.5", headers, rows,
+                        f"Test session of {test_cycles} cycles (learning off), mean over {runs} runs; the last column is "
+                        f"P over the last {test_cycles} learning cycles.")
     files["plot"] = plot_curves(out_dir / "table-4.5.png", curves, window=CURVE_WINDOW,
                                 title="Chase/Escape learning (modular: phases in sequence)")
     g = {c: results[c]["global"]["mean"] for c in results}

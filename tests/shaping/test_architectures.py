@@ -1,0 +1,121 @@
+"""Architectures: validation of descriptions, levels, message layouts, wiring of switches, freezing."""
+
+import json
+
+import numpy as np
+import pytest
+
+from shaping.architectures import (Architecture, DescriptionError, distributed_input, monolithic, three_level_switch,
+                                   two_level_switch)
+from shaping.worlds import ChaseEscapeWorld, ChaseFeedEscapeWorld
+
+CE = ChaseEscapeWorld().sensor_widths
+CFE = ChaseFeedEscapeWorld().sensor_widths
+CHASE, ESCAPE = ["light_position", "light_far"], ["lair_position", "lair_far", "predator_heard"]
+CFE_BASIC = {"chase": ["light_eyes"], "feed": ["food_eyes"], "escape": ["predator_eyes"]}
+
+
+def build(description, sensors=CE, **kw):
+    return Architecture(description, sensors=sensors, motor_bits=4, n_classifiers=20, random_state=0, **kw)
+
+
+def test_monolithic_message_is_tag_then_fields_in_order():
+    arch = build(monolithic(list(CE)))
+    lcs = arch.modules["global"]
+    assert lcs.message_length == 9  # 2 tag + 7 sensor bits, 27-bit classifiers (L351)
+    sensors = {"light_position": 0b11, "light_far": 1, "lair_position": 0b01, "lair_far": 0, "predator_heard": 1}
+    assert arch.messages("global", sensors) == [0b00_11_1_01_0_1]
+    assert arch.levels == {"global": 1} and arch.root == "global"
+
+
+def test_distributed_input_tags_each_message_with_its_source():
+    arch = build(distributed_input([["light_eyes"], ["food_eyes"], ["predator_eyes"]]), sensors=CFE)
+    assert arch.modules["global"].message_length == 8  # 2 tag + 2 source + 4 bits: 24-bit classifiers, vs 42 monolithic
+    messages = arch.messages("global", {"light_eyes": 0b1000, "food_eyes": 0, "predator_eyes": 0b0001})
+    assert messages == [0b00_00_1000, 0b00_01_0000, 0b00_10_0001]
+    assert build(monolithic(list(CFE)), sensors=CFE).modules["global"].message_length == 14
+
+
+def test_switch_levels_and_module_sizes():
+    arch = build(two_level_switch({"chase": CHASE, "escape": ESCAPE}))
+    assert arch.levels == {"chase": 1, "escape": 1, "switch": 2}
+    assert arch.basic == ("chase", "escape") and arch.switches == ("switch",)
+    assert arch.modules["switch"].message_length == 4 and arch.modules["switch"].effector_length == 1
+    assert arch.modules["chase"].effector_length == 5  # 4 motor bits + 1 bit to the switch
+    natural = build(three_level_switch(CFE_BASIC, ("chase", "feed")), sensors=CFE)
+    assert natural.levels["SW1"] == 2 and natural.levels["SW2"] == 3 and natural.root == "SW2"
+    assert set(natural.behaviours_under("SW1")) == {"chase", "feed"}
+    unnatural = build(three_level_switch(CFE_BASIC, ("chase", "escape")), sensors=CFE)
+    assert set(unnatural.behaviours_under("SW1")) == {"chase", "escape"}
+    assert unnatural.specs["SW2"]["selects"] == ["SW1", "feed"]
+
+
+def _rules(n, condition, action):
+    return [(condition, condition, action)] * n
+
+
+def test_switch_passes_the_selected_module_command_to_the_motors():
+    arch = build(two_level_switch({"chase": CHASE, "escape": ESCAPE}))
+    arch.modules["chase"].reset(rules=_rules(20, "#" * 7, "10" + "1111" + "1"))  # fast forward, bit 1
+    arch.modules["escape"].reset(rules=_rules(20, "#" * 7, "10" + "0101" + "0"))  # still, bit 0
+    arch.modules["switch"].reset(rules=_rules(20, "0010", "10" + "1" + "0") + [])  # input 10 -> select escape
+    sensors = dict.fromkeys(CE, 0)
+    decision = arch.act(sensors)
+    assert decision.selected == {"switch": "escape"} and decision.chain == ("switch", "escape")
+    assert decision.command == 0b0101 and decision.actions["chase"] == 0b11111
+    arch.learn({"switch": 10.0})
+    arch.modules["switch"].reset(rules=_rules(20, "####", "10" + "0" + "0"))
+    decision = arch.act(sensors)
+    assert decision.chain == ("switch", "chase") and decision.command == 0b1111
+    arch.learn({})
+
+
+def test_frozen_modules_keep_their_strengths():
+    arch = build(two_level_switch({"chase": CHASE, "escape": ESCAPE}))
+    arch.freeze("chase", "switch")
+    before = {n: m.strength_.copy() for n, m in arch.modules.items()}
+    sensors = dict.fromkeys(CE, 1)
+    for _ in range(30):
+        arch.act(sensors)
+        arch.learn({"chase": 10.0, "escape": -15.0, "switch": 10.0})
+    assert np.array_equal(arch.modules["chase"].strength_, before["chase"])
+    assert np.array_equal(arch.modules["switch"].strength_, before["switch"])
+    assert not np.array_equal(arch.modules["escape"].strength_, before["escape"])
+    arch.unfreeze("chase")
+    assert arch.frozen == {"switch"}
+
+
+def test_description_round_trips_through_json():
+    description = three_level_switch(CFE_BASIC, ("chase", "feed"))
+    description["modules"][0]["frozen"] = True
+    arch = build(description, sensors=CFE)
+    assert arch.frozen == {"chase"}
+    again = build(json.loads(json.dumps(arch.to_dict())), sensors=CFE)
+    assert again.levels == arch.levels and again.frozen == {"chase"}
+
+
+@pytest.mark.parametrize("description, message", [
+    ({"modules": []}, "non-empty list"),
+    ({"modules": [{"name": "a", "inputs": [["nose"]]}]}, "unknown sensor field 'nose'"),
+    ({"modules": [{"name": "a", "inputs": [["light_far"]]}, {"name": "s", "selects": ["a", "b"]}]}, "unknown module 'b'"),
+    (two_level_switch({"chase": CHASE, "escape": ESCAPE}) | {"extra": 1}, "unknown keys"),
+    ({"modules": [{"name": "a", "inputs": [["light_far"]]}, {"name": "b", "inputs": [["light_far"]], "upward_bits": 1},
+                  {"name": "s", "selects": ["a", "b"]}]}, "needs upward_bits"),
+    ({"modules": [{"name": "a", "inputs": [["light_far"]], "upward_bits": 1}, {"name": "b", "inputs": [["light_far"]], "upward_bits": 1},
+                  {"name": "s", "selects": ["a", "b"], "upward_bits": 1}, {"name": "t", "selects": ["a", "s"]}]}, "selected by both"),
+    ({"modules": [{"name": "a", "inputs": [["light_far"]]}, {"name": "b", "inputs": [["light_far"]]}]}, "exactly one top module"),
+    ({"modules": [{"name": "a", "inputs": [["light_far"]], "selects": ["a"]}]}, "exactly one of"),
+    ({"modules": [{"name": "a", "inputs": [["light_far"]], "upward_bits": 1}]}, "top module sends no upward bits"),
+])
+def test_bad_descriptions_are_refused_with_the_place(description, message):
+    with pytest.raises(DescriptionError, match=message):
+        build(description)
+
+
+def test_unknown_module_in_freeze_and_learn():
+    arch = build(monolithic(CHASE))
+    with pytest.raises(DescriptionError, match="no module 'nope'"):
+        arch.freeze("nope")
+    arch.act(dict.fromkeys(CE, 0))
+    with pytest.raises(DescriptionError, match="did not act"):
+        arch.learn({"other": 1.0})
