@@ -18,7 +18,8 @@ from hfa.world import World
 from humanoid.field import start_pose
 
 _TOY_PARAMS = ("tick_s", "forward_m_s", "turn_deg_s", "drift_deg_s", "ball_radius_m", "reach_m")
-_HUMANOID_PARAMS = ("tick_s", "vision_hz", "servo_noise", "ball_height_m")
+_HUMANOID_PARAMS = ("tick_s", "vision_hz", "servo_noise", "ball_height_m", "pixel_noise_sd")
+"""``pixel_noise_sd`` is the camera's pixel noise (:class:`humanoid.vision.StereoVision` ``noise_sd``, 0..255 units)."""
 KINDS = ("toy", "humanoid")
 
 
@@ -85,9 +86,12 @@ def make_world(spec: Mapping[str, Any]) -> World:
     spec = check_spec(spec)
     if spec["kind"] == "toy":
         return ToyWorld(**spec["params"])
+    from humanoid.vision import StereoVision
     from humanoid.world import HumanoidWorld
 
-    return HumanoidWorld(**spec["params"])
+    params = dict(spec["params"])
+    noise_sd = params.pop("pixel_noise_sd", 0.0)
+    return HumanoidWorld(**params, vision=StereoVision(noise_sd=noise_sd))
 
 
 def kind_of(world: World) -> str | None:

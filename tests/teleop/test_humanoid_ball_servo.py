@@ -14,10 +14,9 @@ from teleop.evaluation import evaluate
 
 pytestmark = pytest.mark.humanoid
 DEMO = Path(__file__).parents[2] / "demos" / "ball-servo.json"
-HUMANOID = {"kind": "humanoid", "params": {}}
-TRIALS = 1
-"""The default humanoid is deterministic (no servo noise), so more trials from a pose would repeat this one;
-the 10-trial figures with servo noise are in docs/teleop.md."""
+HUMANOID = {"kind": "humanoid", "params": {"pixel_noise_sd": 12}}
+"""Camera pixel noise, seeded per trial, makes the trials from one pose differ (the default humanoid has none)."""
+TRIALS = 2
 
 
 @pytest.fixture(scope="module")
