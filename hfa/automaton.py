@@ -180,13 +180,15 @@ class Automaton(Behavior):
         vector: dict[str, Any] = {}
         for u in self.feature_uses[:-2]:
             if u.feature.parameters:
-                vector[u.key] = world.measure(u.feature.name, _resolve(u.bindings, self.bindings, f"feature {u.key!r}"))
+                try:
+                    vector[u.key] = world.measure(u.feature.name, _resolve(u.bindings, self.bindings, f"feature {u.key!r}"))
+                except KeyError as exc:
+                    raise FeatureError(f"the world cannot measure feature {u.key!r}: {exc.args[0] if exc.args else exc}") from None
             else:
                 vector[u.key] = obs[u.feature.name] if u.feature.name in obs else _missing(u.key, obs)
         child = self.states[self.current].behavior
         vector["done"], vector["failed"] = child.done, child.failed
-        check_vector(self.features, vector)
-        return vector
+        return check_vector(self.features, vector)
 
     def on_start(self, world) -> None:
         uses = [(f"state {n!r}", s.behavior.parameters, s.bindings) for n, s in self.states.items()]

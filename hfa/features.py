@@ -8,6 +8,7 @@ boundary instead of silently steering a decision tree.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
@@ -53,16 +54,20 @@ class Feature:
             raise FeatureError(f"feature {self.name!r}: only toroidal features have a period")
 
     def check(self, value: Any) -> Any:
-        """Return ``value`` if it is valid for this feature, else raise :class:`FeatureError`."""
+        """Return ``value`` as a plain Python value if valid for this feature, else raise :class:`FeatureError`.
+
+        Worlds may report numpy scalars; the plain value (the declared categorical value, or a
+        float) is what examples store and what library files can hold.
+        """
         if self.kind == "categorical":
             if value not in self.values or (isinstance(value, float) and math.isnan(value)):
                 raise FeatureError(f"feature {self.name!r}: value {value!r} is not one of {list(self.values)!r}")
-            return value
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return self.values[self.values.index(value)]
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
             raise FeatureError(f"feature {self.name!r}: expected a number, got {value!r}")
         if not math.isfinite(value):
             raise FeatureError(f"feature {self.name!r}: value {value!r} is not finite")
-        return value
+        return float(value)
 
     def to_dict(self) -> dict:
         """A JSON-ready description (see ``docs/library-format.md``)."""
@@ -121,12 +126,11 @@ FAILED = boolean("failed")
 """The automatic features: true iff the current state's behaviour is an automaton that raised its flag."""
 
 
-def check_vector(features: tuple[Feature, ...], vector: Mapping[str, Any]) -> None:
-    """Check a feature vector against declarations: no missing or extra names, valid values."""
+def check_vector(features: tuple[Feature, ...], vector: Mapping[str, Any]) -> dict[str, Any]:
+    """Check a vector against declarations (no missing or extra names, valid values); return its plain values."""
     declared = {f.name for f in features}
     given = set(vector)
     if declared != given:
         missing, extra = sorted(declared - given), sorted(given - declared)
         raise FeatureError(f"feature vector mismatch: missing {missing}, extra {extra}")
-    for f in features:
-        f.check(vector[f.name])
+    return {f.name: f.check(vector[f.name]) for f in features}

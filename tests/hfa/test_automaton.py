@@ -331,6 +331,15 @@ def test_feature_bindings_are_checked_at_construction():
         Automaton("a", {}, [FeatureUse(dist, {"to": "$nope"})], parameters=("thing",))
 
 
+def test_a_parameterised_feature_the_world_cannot_measure_is_a_feature_error():
+    use = FeatureUse(continuous("distance_to", parameters=("to",)), {"to": "moon"})
+    auto = Automaton("approach", {}, [use])
+    world = ScriptedWorld()
+    auto.start(world)
+    with pytest.raises(FeatureError, match=r"cannot measure feature 'distance_to\(to=moon\)'"):
+        auto.observe(world)
+
+
 def test_a_parameterised_feature_left_unbound_is_refused_at_start():
     use = FeatureUse(continuous("distance_to", parameters=("to",)))
     auto = Automaton("approach", {"walk": ScriptedBehaviour("walk")}, [use])

@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from hfa import START, Automaton, Feature, boolean, categorical, continuous, toroidal
@@ -69,6 +70,14 @@ def test_a_good_vector_passes():
 def test_bad_values_are_refused_naming_the_feature(change, message):
     with pytest.raises(FeatureError, match=message):
         check_vector(FEATURES, {**GOOD, **change})
+
+
+def test_numpy_scalars_are_accepted_as_plain_values():
+    plain = check_vector(FEATURES, {"x": np.float32(1.5), "angle": np.int64(6), "colour": np.str_("green"), "seen": np.True_})
+    assert plain == {"x": 1.5, "angle": 6.0, "colour": "green", "seen": True}
+    assert [type(v) for v in plain.values()] == [float, float, str, bool]
+    with pytest.raises(FeatureError, match="expected a number"):
+        check_vector(FEATURES, {**GOOD, "x": np.True_})
 
 
 def test_missing_and_extra_features_are_named():

@@ -13,12 +13,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hfa import START, Automaton, FeatureUse, State, boolean, categorical, continuous, toroidal, trivial
+from hfa import START, Automaton, FeatureUse, State, Trainer, boolean, categorical, continuous, toroidal, trivial
 from hfa.behaviors import Stop, TurnLeft, TurnRight, WalkForward
 from hfa.errors import LibraryError, RecursionRefused
 from hfa.library import FORMAT_VERSION, Library, parse
 from hfa.learners import TransitionLearner
-from hfa.testing import ScriptedBehaviour
+from hfa.testing import ScriptedBehaviour, ScriptedWorld
 
 IDLE = {"done": False, "failed": False}
 COLOURS = ("red", "green", "blue")
@@ -124,6 +124,17 @@ def test_saving_an_unregistered_behaviour_is_refused_and_leaves_the_file(lib):
     with pytest.raises(LibraryError, match="unknown atomic behaviour 'dance'"):
         lib.save(auto.fit())
     assert lib.path.read_text() == before
+
+
+def test_examples_recorded_from_a_world_reporting_numpy_scalars_can_be_saved(tmp_path):
+    seen = boolean("seen")
+    world = ScriptedWorld((seen, continuous("x")), {"seen": np.True_, "x": np.float32(0.25)})
+    auto = Automaton("np", {"walk": WalkForward()}, [seen, continuous("x")])
+    trainer = Trainer(auto, world)
+    trainer.direct("walk")
+    library = Library(tmp_path / "lib.json")
+    library.save(auto.fit())
+    assert library.load("np").examples.examples[0].features == {"seen": True, "x": 0.25, **IDLE}
 
 
 def test_delete_refuses_an_automaton_still_in_use(lib):
