@@ -390,6 +390,10 @@ class ClassifierSystem(BaseEstimator):
         message_list = MessageList(self._environment_messages(messages), posted, posters, n_internal)
         active = self.inhibition()
         match_set = self.match(message_list, active)
+        if active is not None and match_set.effector.size == 0:
+            # inhibition must not leave the effectors without a proposal: weak classifiers stand in
+            active = None
+            match_set = self.match(message_list)
         if not self._matched_by_environment(match_set, active):
             self.cover_detector(match_set)
         action, effector_winners = self.resolve_conflict(match_set)
@@ -415,6 +419,11 @@ class ClassifierSystem(BaseEstimator):
 
     def inhibition(self) -> np.ndarray | None:
         """ICS dynamic inhibition (L111): the mask of classifiers with Str >= h * mean Str.
+
+        Inhibited classifiers are not matched, except in a cycle where no active effector
+        classifier matches: then :meth:`act` matches the whole population, so that a stimulus
+        whose responders were all punished below the threshold is still answered (a proposal;
+        without it such a stimulus can stay unanswered for good).
 
         Returns None when inhibition is off (every classifier takes part).
         """

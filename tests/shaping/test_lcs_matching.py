@@ -72,3 +72,14 @@ def test_inhibited_classifiers_are_not_matched():
     assert active.tolist() == [True, True, True, False]
     match_set = lcs.match(MessageList(np.array([0]), EMPTY, [], 0), active)
     assert match_set.classifiers.tolist() == [0, 1, 2]
+
+
+def test_inhibited_effectors_stand_in_when_no_active_one_matches():
+    rules = [("00####", "00####", "101010"),  # weak effector: inhibited
+             ("00####", "00####", "010000"),  # strong internal classifier
+             ("11####", "11####", "100101")]  # strong effector that does not match
+    lcs = ClassifierSystem(n_classifiers=3, ga_n_replaced=1, inhibition_threshold=0.3, random_state=0).reset(rules=rules)
+    lcs.strength_[:] = [1.0, 100.0, 100.0]
+    assert lcs.inhibition().tolist() == [False, True, True]
+    assert lcs.act(0) == 0b1010
+    assert lcs.winners_[0].tolist() == [0]
