@@ -75,7 +75,7 @@ def test_bad_values_are_refused_naming_the_feature(change, message):
 def test_numpy_scalars_are_accepted_as_plain_values():
     plain = check_vector(FEATURES, {"x": np.float32(1.5), "angle": np.int64(6), "colour": np.str_("green"), "seen": np.True_})
     assert plain == {"x": 1.5, "angle": 6.0, "colour": "green", "seen": True}
-    assert [type(v) for v in plain.values()] == [float, float, str, bool]
+    assert [type(v) for v in plain.values()] == [float, int, str, bool]
     with pytest.raises(FeatureError, match="expected a number"):
         check_vector(FEATURES, {**GOOD, "x": np.True_})
 

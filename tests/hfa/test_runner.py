@@ -26,6 +26,11 @@ def test_parallel_trials_keep_trial_order_and_repeat():
     assert run_trials(draw, 6, seed=0, n_jobs=1, progress=False) == first
 
 
+def test_progress_goes_to_stderr(capsys):
+    assert run_trials(draw, 3, n_jobs=1, progress=True) == [draw(s) for s in range(3)]
+    assert capsys.readouterr().out == ""
+
+
 def test_no_trials_and_bad_counts():
     assert run_trials(draw, 0, progress=False) == []
     for bad in (-1, 2.0, "3"):
