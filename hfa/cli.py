@@ -38,7 +38,12 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--json", action="store_true", help="print one JSON object")
     bench.set_defaults(func=_bench)
     for ep in sorted(entry_points(group="hfa.commands"), key=lambda e: e.name):
-        ep.load()(sub)
+        try:
+            add_parser = ep.load()
+        except Exception as exc:  # one broken plugin must not take every other command down
+            print(f"hfa: skipping command {ep.name!r} ({ep.value}): {type(exc).__name__}: {exc}", file=sys.stderr)
+            continue
+        add_parser(sub)
     return parser
 
 

@@ -3,9 +3,11 @@
 import json
 import subprocess
 import sys
+from importlib.metadata import EntryPoint
 
 import pytest
 
+import hfa.cli
 from hfa import START, trivial
 from hfa.behaviors import TurnLeft, WalkForward
 from hfa.cli import main
@@ -93,3 +95,17 @@ def test_bench_core_prints_one_json_object():
 def test_bench_of_an_unknown_name_is_refused(capsys):
     assert main(["bench", "nope"]) == 2
     assert "unknown benchmark 'nope'" in capsys.readouterr().err
+
+
+def test_a_broken_command_plugin_is_skipped_with_a_warning(lib, monkeypatch, capsys):
+    installed = hfa.cli.entry_points
+    broken = EntryPoint(name="broken", value="no_such_package.cli:add_parser", group="hfa.commands")
+
+    def with_broken(*, group):
+        return [*installed(group=group), broken] if group == "hfa.commands" else installed(group=group)
+
+    monkeypatch.setattr(hfa.cli, "entry_points", with_broken)
+    assert main(["library", "validate", str(lib.path)]) == 0
+    out, err = capsys.readouterr()
+    assert "valid, 2 automata" in out
+    assert "skipping command 'broken' (no_such_package.cli:add_parser): ModuleNotFoundError" in err
