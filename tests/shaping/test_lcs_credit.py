@@ -89,3 +89,13 @@ def test_frozen_cycle_changes_no_strength():
         lcs.act((s % 4) << 2)
         lcs.learn(None)
     np.testing.assert_array_equal(lcs.strength_, before)
+
+
+def test_specificity_exponent_scales_bids_by_specificity():
+    rules = [("000000", "000000", "101010"), ("00####", "######", "101010")]  # specificity 1 and 1/6
+    lcs = ClassifierSystem(n_classifiers=2, ga_n_replaced=1, bid_specificity_exponent=1.0, random_state=0,
+                           **QUIET).reset(rules=rules)
+    lcs.act(0)
+    before = lcs.strength_.copy()
+    lcs.learn(0.0)
+    np.testing.assert_allclose(before - lcs.strength_, [0.1 * 100.0 * 1.0, 0.1 * 100.0 * 2 / 12])

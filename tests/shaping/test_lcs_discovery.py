@@ -158,3 +158,13 @@ def test_lcs0_calls_the_ga_every_q_cycles():
         lcs.act((t % 4) << 2)
         lcs.learn(1.0)
     assert lcs.ga_cycles_ == [7, 14, 21, 28]  # cycles completed when the GA ran
+
+
+def test_ga_max_period_caps_the_wait_for_a_steady_state():
+    rules = [("00####", "00####", "101010")] * 20
+    lcs = ClassifierSystem(n_classifiers=20, ga_n_replaced=2, energy_window=50, ga_max_period=7, life_tax=0.0,
+                           cover_effector_probability=0.0, random_state=0).reset(rules=rules)
+    for _ in range(15):
+        lcs.act(0)
+        lcs.learn(0.0)  # energy falls: never steady, the cap decides
+    assert lcs.ga_cycles_ == [7, 14]
