@@ -127,11 +127,17 @@ def make_scene(server, world):
 
 
 class FollowCamera:
-    """Keeps every tab's camera at its offset from the robot as the robot moves; tabs may still orbit."""
+    """Keeps every tab's camera at its offset from the robot as the robot moves; tabs may still orbit.
+
+    A tab's camera is moved only after the tab has reported its own camera once, or the browser's
+    first report would undo the move.
+    """
 
     def __init__(self, *, distance_m: float = 1.2, height_m: float = 0.7) -> None:
         self.distance_m, self.height_m = distance_m, height_m
         self._targets: dict[int, np.ndarray] = {}
+        self._reported: set[int] = set()
+        self._watched: set[int] = set()
 
     def reset(self) -> None:
         """Put every camera behind the robot again on the next update."""
@@ -141,6 +147,11 @@ class FollowCamera:
         x, y, yaw = pose
         target = np.array([x, y, 0.25])
         for client_id, client in clients.items():
+            if client_id not in self._watched:
+                self._watched.add(client_id)
+                client.camera.on_update(lambda _, i=client_id: self._reported.add(i))  # a flag only
+            if client_id not in self._reported:
+                continue
             last = self._targets.get(client_id)
             if last is None:
                 back = np.array([-self.distance_m * math.cos(yaw), -self.distance_m * math.sin(yaw), self.height_m])

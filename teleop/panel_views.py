@@ -62,6 +62,13 @@ def has_cameras(world) -> bool:
     return hasattr(world, "client_id") and hasattr(world, "robot") and hasattr(world, "sighting")
 
 
+def _y_scale(feature):
+    """A categorical feature's value indices on a fixed axis; a number's range follows its data."""
+    if feature.kind == "categorical":
+        return {"auto": False, "range": (-0.2, len(feature.values) - 0.8)}
+    return {"auto": True}
+
+
 class FeaturePlots:
     """One rolling uPlot chart per feature of the world."""
 
@@ -81,7 +88,7 @@ class FeaturePlots:
                 data=(np.zeros(2), np.zeros(2)),
                 series=(uplot.Series(label="t (s)"), uplot.Series(label=f.name, stroke="#1c7ed6", width=2)),
                 title=title, aspect=3.0, legend=uplot.Legend(show=False),
-                scales={"x": uplot.Scale(time=False, auto=True), "y": uplot.Scale(auto=True)},
+                scales={"x": uplot.Scale(time=False, auto=True), "y": _y_scale(f)},
             )
 
     def add(self, t_s: float, vector) -> None:
