@@ -67,7 +67,9 @@ class Feature:
             raise FeatureError(f"feature {self.name!r}: expected a number, got {value!r}")
         if not math.isfinite(value):
             raise FeatureError(f"feature {self.name!r}: value {value!r} is not finite")
-        return float(value)
+        if isinstance(value, (int, float)):
+            return value
+        return int(value) if isinstance(value, numbers.Integral) else float(value)
 
     def to_dict(self) -> dict:
         """A JSON-ready description (see ``docs/library-format.md``)."""

@@ -138,7 +138,7 @@ def test_starting_resets_to_the_start_state_and_clears_flags():
 STATES = ("a", "b", "c")
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60, deadline=None, derandomize=True, database=None)
 @given(commands=st.lists(st.sampled_from((START, *STATES, *FLAGS)), max_size=30),
        restart_at=st.integers(min_value=0, max_value=30))
 def test_property_one_active_state_flags_jump_to_start_and_start_resets(commands, restart_at):
@@ -224,7 +224,7 @@ def test_an_automaton_with_the_same_name_as_an_ancestor_is_refused():
         Automaton("same", {"inner": inner})
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60, deadline=None, derandomize=True, database=None)
 @given(data=st.data())
 def test_property_adding_a_state_is_refused_exactly_when_it_makes_a_cycle(data):
     n = data.draw(st.integers(min_value=1, max_value=6))

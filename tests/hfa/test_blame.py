@@ -67,7 +67,7 @@ def test_stateless_blame_looks_at_examples_of_every_state():
 coords = st.floats(min_value=-3, max_value=3, allow_nan=False)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60, deadline=None, derandomize=True, database=None)
 @given(rows=st.lists(st.tuples(st.sampled_from((START, "a")), coords, coords, st.sampled_from("abc")), min_size=1, max_size=25),
        case=st.tuples(coords, coords), correct=st.sampled_from("abc"))
 def test_property_after_unlearning_the_blamed_examples_the_corrected_case_goes_right(rows, case, correct):

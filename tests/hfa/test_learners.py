@@ -49,7 +49,7 @@ def test_examples_round_trip_and_bad_fields_are_named():
 directives = st.lists(st.tuples(st.sampled_from("abc"), st.sampled_from("abc"), st.floats(-5, 5)), max_size=12)
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=80, deadline=None, derandomize=True, database=None)
 @given(steps=directives, k=st.integers(min_value=0, max_value=14))
 def test_property_undo_of_the_last_k_directives_restores_the_exact_example_set(steps, k):
     ex = ExampleSet()

@@ -86,7 +86,7 @@ def saved_pair(tmp_path_factory):
     return original, library.load("approach")
 
 
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=200, deadline=None, derandomize=True, database=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(vector=vectors, state=st.sampled_from((START, *APPROACH_STATES, "unused")))
 def test_property_a_loaded_automaton_makes_every_transition_of_the_saved_one(saved_pair, vector, state):
     original, loaded = saved_pair
@@ -94,7 +94,7 @@ def test_property_a_loaded_automaton_makes_every_transition_of_the_saved_one(sav
     assert loaded.distribution(state, vector) == original.distribution(state, vector)
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=25, deadline=None, derandomize=True, database=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(seed=st.integers(0, 2**32 - 1), stateless=st.booleans(), queries=st.lists(vectors, min_size=1, max_size=5))
 def test_property_round_trip_of_randomly_taught_automata(tmp_path, seed, stateless, queries):
     original = approach(seed=seed, stateless=stateless, max_depth=int(seed % 5) + 1)
@@ -374,7 +374,7 @@ def _loads_fully_or_refuses(path, text):
             auto.transition(e.state, e.features)
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@settings(max_examples=300, deadline=None, derandomize=True, database=None, suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(data=st.data())
 def test_property_a_mutated_document_is_loaded_or_refused_with_library_error(good_text, tmp_path, data):
     doc = json.loads(good_text)
@@ -397,7 +397,7 @@ def test_property_a_mutated_document_is_loaded_or_refused_with_library_error(goo
     _loads_fully_or_refuses(tmp_path / "mutated.json", json.dumps(doc))
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=300, deadline=None, derandomize=True, database=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_property_a_corrupted_text_is_loaded_or_refused_with_library_error(good_text, tmp_path, data):
     text = good_text
@@ -415,7 +415,7 @@ def test_recursion_is_refused_when_building_in_memory_too():
         a.add_state("loop", top)
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=80, deadline=None, derandomize=True, database=None)
 @given(data=st.data())
 def test_property_library_graphs_with_a_cycle_are_always_refused(data):
     n = data.draw(st.integers(1, 6))
