@@ -6,6 +6,7 @@ API:
   for the basic LCS0). sklearn-style: keyword-only constructor that only stores, ``random_state``,
   parameters validated by :meth:`~ClassifierSystem.reset`, learned population in ``care_``,
   ``value_``, ``action_``, ``strength_``.
+- ``to_dict()`` / ``ClassifierSystem.from_dict(data)`` save and restore rules and strengths as JSON-ready data.
 - One cycle is ``action = lcs.act(messages)`` then ``lcs.learn(reinforcement)``, or
   ``lcs.step(messages, execute)`` where ``execute(action) -> reinforcement`` performs the action.
   ``learn(None)`` (or ``step(..., learning=False)``) runs a frozen cycle: the module performs but

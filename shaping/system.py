@@ -29,6 +29,8 @@ from shaping.errors import MessageError, NotInitialised, ParameterError
 from shaping.messages import EFFECTOR_TAG, INTERNAL_TAG, MessageList, condition_string, parse_action, parse_condition
 
 _EMPTY = np.zeros(0, dtype=np.int64)
+FORMAT_VERSION = 1
+"""Version of the data written by :meth:`ClassifierSystem.to_dict`."""
 _TABLE_MAX_LENGTH = 10  # up to this message length, the match of every possible message is tabulated
 _WEIGHT_FLOOR = 1e-6  # selection weight of a classifier whose bid is <= 0 (§2.3, proposed)
 
@@ -816,3 +818,39 @@ class ClassifierSystem(BaseEstimator):
                  condition_string(self.care_[1, i], self.value_[1, i], k),
                  format(int(self.action_[i]), f"0{k}b"), float(self.strength_[i]))
                 for i in range(self.n_classifiers)]
+
+    def to_dict(self) -> dict:
+        """The parameters and the population as JSON-ready data (``format_version`` 1).
+
+        A Generator ``random_state`` cannot be written and is stored as None. Reinforcement
+        statistics, the message list and the energy window are not kept: a module restored by
+        :meth:`from_dict` starts a new run with the saved rules and strengths.
+        """
+        params = self.get_params()
+        if not isinstance(params["random_state"], (int, type(None))):
+            params["random_state"] = None
+        return {"format_version": FORMAT_VERSION, "params": params,
+                "classifiers": [list(c) for c in self.classifiers()]}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "ClassifierSystem":
+        """Rebuild a classifier system saved by :meth:`to_dict`; errors name the bad key."""
+        if not isinstance(data, dict):
+            raise MessageError(f"ClassifierSystem.from_dict: expected a dict, got {type(data).__name__}")
+        for key in ("format_version", "params", "classifiers"):
+            if key not in data:
+                raise MessageError(f"ClassifierSystem.from_dict: missing key {key!r}")
+        if data["format_version"] != FORMAT_VERSION:
+            raise MessageError(f"ClassifierSystem.from_dict: format_version={data['format_version']!r}, "
+                               f"this version reads {FORMAT_VERSION}")
+        params, rows = data["params"], data["classifiers"]
+        unknown = set(params) - set(cls().get_params())
+        if unknown:
+            raise MessageError(f"ClassifierSystem.from_dict: unknown params {sorted(unknown)}")
+        for i, row in enumerate(rows):
+            if not (isinstance(row, (list, tuple)) and len(row) == 4 and isinstance(row[3], (int, float))):
+                raise MessageError(f"ClassifierSystem.from_dict: classifiers[{i}] must be "
+                                   f"[condition1, condition2, action, strength], got {row!r}")
+        lcs = cls(**params).reset(rules=[tuple(row[:3]) for row in rows])
+        lcs.strength_[:] = [float(row[3]) for row in rows]
+        return lcs

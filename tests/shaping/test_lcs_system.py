@@ -97,3 +97,25 @@ def test_learns_a_one_bit_stimulus_response_task():
                         lambda a: 10.0 if a == s else -15.0)
         rewarded.append(r > 0)
     assert np.mean(rewarded[-500:]) > 0.75  # chance is 0.5; 500 cycles give a s.d. of 0.022
+
+
+def test_to_dict_round_trip_through_json():
+    import json
+
+    _, lcs = chase_run(2, 300, 0)
+    data = json.loads(json.dumps(lcs.to_dict()))
+    copy = ClassifierSystem.from_dict(data)
+    assert copy.classifiers() == lcs.classifiers()
+    assert copy.get_params() == lcs.get_params()
+
+
+@pytest.mark.parametrize("data, message", [
+    ({"params": {}, "classifiers": []}, "format_version"),
+    ({"format_version": 99, "params": {}, "classifiers": []}, "format_version=99"),
+    ({"format_version": 1, "params": {"colour": 1}, "classifiers": []}, "colour"),
+    ({"format_version": 1, "params": {"n_classifiers": 2, "ga_n_replaced": 1},
+      "classifiers": [["000000", "000000", "101010", 1.0], ["000000"]]}, r"classifiers\[1\]"),
+])
+def test_from_dict_names_the_bad_key(data, message):
+    with pytest.raises(MessageError, match=message):
+        ClassifierSystem.from_dict(data)
