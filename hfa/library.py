@@ -59,7 +59,7 @@ def parse(text: str, source: str = "<library>") -> dict[str, dict]:
     if not isinstance(doc, dict):
         raise LibraryError(f"{source}: the top level must be an object")
     version = doc.get("format_version")
-    if version != FORMAT_VERSION:
+    if type(version) is not int or version != FORMAT_VERSION:
         raise LibraryError(f"{source}: format_version: this toolkit reads version {FORMAT_VERSION}, the file says {version!r}")
     unknown = set(doc) - {"format_version", "automata"}
     if unknown:
@@ -231,8 +231,10 @@ def to_entry(automaton: Automaton) -> dict[str, Any]:
 
 
 def _sub_automata(automaton: Automaton) -> Iterator[Automaton]:
-    for state in automaton.states.values():
-        if isinstance(state.behavior, Automaton):
+    """The automata of the states that :func:`to_entry` keeps, depth first."""
+    used = automaton.examples.states()
+    for name, state in automaton.states.items():
+        if name in used and isinstance(state.behavior, Automaton):
             yield from _sub_automata(state.behavior)
             yield state.behavior
 

@@ -97,6 +97,8 @@ class ExampleSet:
         drop = [e for e in examples]
         kept = list(self.examples)
         for e in drop:
+            if e not in kept:
+                raise ValueError(f"cannot remove an example that is not in the set: {e}")
             kept.remove(e)
         self.examples = kept
 

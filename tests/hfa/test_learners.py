@@ -73,6 +73,8 @@ def test_undo_validates_and_skips_directives_already_removed():
     with pytest.raises(ValueError, match="non-negative"):
         ex.undo(1.5)
     ex.remove([e for e in ex if e.directive == 3])
+    with pytest.raises(ValueError, match="not in the set"):
+        ex.remove([Example("a", vec(7.0), "b", 0.0, "directive", 9)])
     assert {e.directive for e in ex.undo(1)} == {2}
     assert [e.directive for e in ex] == [1, 1]
 

@@ -73,6 +73,15 @@ def test_saving_discards_unused_states(lib):
     assert "unused" not in lib.load("approach").states
 
 
+def test_saving_discards_the_automata_of_unused_states(tmp_path):
+    spare = Automaton("spare", {"dance": ScriptedBehaviour("dance")})  # would not even be savable
+    top = fetch(approach())
+    top.add_state("spare", spare)
+    library = Library(tmp_path / "lib.json")
+    library.save(top)
+    assert library.names() == ["approach", "fetch"]
+
+
 vectors = st.fixed_dictionaries({
     "ball_x": st.floats(-100, 800), "heading": st.floats(-10, 10), "colour": st.sampled_from(COLOURS), "seen": st.booleans(),
     DIST.key: st.floats(0, 5), "done": st.booleans(), "failed": st.booleans()})
@@ -243,6 +252,8 @@ BAD = {
     "top level list": (lambda text, doc: "[]", ["top level must be an object"]),
     "future version": (lambda text, doc: json.dumps(_set(doc, ("format_version",), 2)), ["format_version", "version 1", "says 2"]),
     "no version": (lambda text, doc: json.dumps({"automata": {}}), ["format_version", "None"]),
+    "boolean version": (lambda text, doc: json.dumps(_set(doc, ("format_version",), True)), ["format_version", "says True"]),
+    "float version": (lambda text, doc: json.dumps(_set(doc, ("format_version",), 1.0)), ["format_version", "says 1.0"]),
     "unknown top key": (lambda text, doc: json.dumps({**doc, "extra": 1}), ["unknown top-level keys ['extra']"]),
     "duplicate key": (lambda text, doc: text.replace('"format_version": 1', '"format_version": 1, "format_version": 1'),
                       ["duplicate key 'format_version'"]),
