@@ -399,3 +399,26 @@ def test_trivial_of_a_parameterised_behaviour_takes_the_same_parameters():
     t.start(world, {"target": "ball"})
     t.pulse(world)
     assert go.started_with == [{"target": "ball"}]
+
+
+@settings(max_examples=40, deadline=None, derandomize=True, database=None)
+@given(commands=st.lists(st.tuples(st.sampled_from((START, "inner", "b", *FLAGS)), st.sampled_from((START, "x", "y", *FLAGS))),
+                         max_size=25))
+def test_property_a_hierarchy_runs_exactly_one_path_of_states(commands):
+    inner = Automaton("inner", {"x": ScriptedBehaviour("x"), "y": ScriptedBehaviour("y")}, [categorical("low", (START, "x", "y", *FLAGS))])
+    top = Automaton("top", {"inner": inner, "b": ScriptedBehaviour("b")}, [categorical("high", (START, "inner", "b", *FLAGS))])
+    for auto, key, names in ((inner, "low", ("x", "y")), (top, "high", ("inner", "b"))):
+        for state in (START, *names):
+            for target in (START, *names, *FLAGS):
+                auto.examples.record(state, target, {key: target, **IDLE}, time_s=0.0)
+        auto.fit()
+    world = ScriptedWorld((*inner.features, *top.features), {"low": START, "high": START})
+    top.start(world)
+    for high, low in commands:
+        world.values.update(high=high, low=low)
+        top.pulse(world)
+        assert running_states(top) == [top.current]
+        if top.current == "inner":
+            assert inner.running and running_states(inner) == [inner.current]
+        else:
+            assert not inner.running and running_states(inner) == []

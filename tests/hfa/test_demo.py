@@ -9,8 +9,9 @@ import json
 
 import pytest
 
+from hfa import trivial
 from hfa.cli import main
-from hfa.demo import TRAINING_SEEDS, compare, train
+from hfa.demo import TRAINING_SEEDS, compare, run_episode, train
 from hfa.demonstrators import CENTRE_PX
 from hfa.library import Library
 from hfa.toy import ToyWorld
@@ -93,3 +94,15 @@ def test_hfa_demo_prints_one_json_object_and_saves_a_valid_library(tmp_path, cap
 def test_training_is_deterministic(learned):
     assert train().examples.examples == learned["hfa"].examples.examples
     assert len(TRAINING_SEEDS) == 12
+
+
+def test_wrapping_the_learned_automaton_in_trivial_levels_drives_the_same_way(learned):
+    auto = learned["hfa"]
+    top = trivial(trivial(auto, "servo_level2"), "servo_level3")
+    for seed in (0, 1):
+        runs = []
+        for driver in (auto, top):
+            world = ToyWorld()
+            world.reset(seed=seed, options={"start": "side"})
+            runs.append(run_episode(driver, world, time_limit_s=60.0))
+        assert runs[0] == runs[1] and runs[0]["reached"]
