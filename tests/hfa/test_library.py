@@ -146,6 +146,20 @@ def test_examples_recorded_from_a_world_reporting_numpy_scalars_can_be_saved(tmp
     assert library.load("np").examples.examples[0].features == {"seen": True, "x": 0.25, **IDLE}
 
 
+def test_saving_replaces_an_entry_and_keeps_the_others(lib):
+    lib.save(approach(seed=9))
+    assert lib.names() == ["approach", "fetch"]
+    assert lib.load("approach").examples.examples == approach(seed=9).examples.examples
+
+
+def test_saving_into_a_corrupt_library_is_refused_and_leaves_it(lib):
+    lib.path.write_text(lib.path.read_text()[:-40])
+    before = lib.path.read_text()
+    with pytest.raises(LibraryError, match="not a valid JSON document"):
+        lib.save(trivial(WalkForward(), "walk2"))
+    assert lib.path.read_text() == before
+
+
 def test_delete_refuses_an_automaton_still_in_use(lib):
     with pytest.raises(LibraryError, match="used by"):
         lib.delete("approach")
