@@ -277,7 +277,18 @@ class Architecture:
         if self.is_switch(name):
             raise DescriptionError(f"act_alone: {name!r} is a switch; only basic modules act alone")
         self._acted = (name,)
-        return self.modules[name].act(self.messages(name, sensors))
+        action = self.modules[name].act(self.messages(name, sensors))
+        self._cover_if_stuck(name)
+        return action
+
+    def _cover_if_stuck(self, name: str) -> None:
+        """Call the cover detector (L95) for a learning module whose match set has no effector
+        classifier of positive strength: its rules for this situation are all punished below zero
+        (a mouse pinned in a corner, say), and roulette among them would never try anything new."""
+        lcs = self.modules[name]
+        effector = lcs.match_set_.effector
+        if name not in self.frozen and (effector.size == 0 or lcs.strength_[effector].max() <= 0.0):
+            lcs.cover_detector(lcs.match_set_)
 
     def act(self, sensors: Mapping[str, int]) -> Decision:
         """Every module acts, bottom up; the switches' choices decide whose command is executed."""
@@ -294,6 +305,7 @@ class Architecture:
                 messages = [encode_message(ENVIRONMENT_TAG, bits, payload_length=width,
                                            message_length=self.modules[name].message_length, tag_length=TAG_BITS)]
             actions[name] = self.modules[name].act(messages)
+            self._cover_if_stuck(name)
         self._acted = self.order
         chain, selected, node = [self.root], {}, self.root
         while self.is_switch(node):

@@ -35,8 +35,9 @@ STILL = 0b0101
 FORWARD_FAST = 0b1111
 FORWARD_SLOW = 0b1010
 BACKWARD = 0b0000
-MOTION_COMMANDS = {Motion.FORWARD: FORWARD_FAST, Motion.LEFT: 0b0010, Motion.RIGHT: 0b1000, Motion.STOP: STILL}
-"""How the toolkit's locomotion commands map to motor codes (turns are on the spot, 90°)."""
+MOTION_COMMANDS = {Motion.FORWARD: FORWARD_FAST, Motion.LEFT: 0b0110, Motion.RIGHT: 0b1001, Motion.STOP: STILL}
+"""How the toolkit's locomotion commands map to motor codes (a turn is one wheel still, the other a
+step forward: 45° and a little way on)."""
 
 POSITION_NAMES = {NOT_SEEN: "none", RIGHT: "right", LEFT: "left", AHEAD: "ahead"}
 
