@@ -61,8 +61,13 @@ def examples_digest(examples: list[Mapping[str, Any]]) -> str:
 
 
 def entry_digest(entry: Mapping[str, Any]) -> str:
-    """SHA-256 of a library entry in canonical JSON: which version of a sub-automaton was used."""
-    return hashlib.sha256(json.dumps(entry, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+    """SHA-256 of what a library automaton was taught (states, features, learner, examples; canonical JSON).
+
+    The compiled trees are left out: they follow from the examples, and their floats may differ
+    between scikit-learn versions while the automaton taught is the same.
+    """
+    taught = {k: entry[k] for k in ("parameters", "states", "features", "learner", "examples")}
+    return hashlib.sha256(json.dumps(taught, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
 
 
 def _int(value: Any, where: str, low: int = 0) -> int:
