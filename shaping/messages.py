@@ -92,17 +92,22 @@ class MessageList:
         n_internal: How many of ``posted`` belong to MLI.
 
     Attributes:
-        values: Every message to match, as one int64 array: MLENV, then MLI, then MLEFF.
+        messages: Every message to match, as a list of ints: MLENV, then MLI, then MLEFF.
     """
 
-    __slots__ = ("values", "n_environment", "posters", "n_internal")
+    __slots__ = ("messages", "n_environment", "posters", "n_internal")
 
     def __init__(self, environment: Sequence[int], posted: Sequence[int], posters: list[list[int]],
                  n_internal: int) -> None:
-        self.values = np.array([*environment, *posted], dtype=np.int64)
+        self.messages = [*map(int, environment), *map(int, posted)]
         self.n_environment = len(environment)
         self.posters = posters
         self.n_internal = n_internal
+
+    @property
+    def values(self) -> np.ndarray:
+        """Every message to match, as one int64 array: MLENV, then MLI, then MLEFF."""
+        return np.array(self.messages, dtype=np.int64)
 
     @property
     def environment(self) -> np.ndarray:
@@ -125,4 +130,4 @@ class MessageList:
         return self.values[self.n_environment + self.n_internal:]
 
     def __len__(self) -> int:
-        return len(self.values)
+        return len(self.messages)

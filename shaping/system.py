@@ -11,13 +11,17 @@ section numbers (§) refer to ``shared/spec/robot-shaping-ch1_3.md``, and every 
 is a parameter whose default is the notes' proposal (see ``docs/shaping.md``).
 
 The population is held as packed integers: each condition is a care mask and a value, each action
-an integer, so matching every classifier against every message is one NumPy expression.
+an integer. Population-wide work (inhibition, tax, energy, GA) is NumPy; the per-cycle work on the
+match set is Python on bitsets (bit i = classifier i): for each message, the classifiers whose first
+and second condition it matches, cached until the population changes. NumPy calls cost ~1 us each
+whatever the size, so the ~55 tiny-array calls a cycle used to make cost more than its arithmetic.
 """
 
 from __future__ import annotations
 
 import math
 from bisect import bisect_right
+from collections import deque
 from itertools import accumulate
 from typing import Any, Callable, Sequence
 
@@ -31,8 +35,17 @@ from shaping.messages import EFFECTOR_TAG, INTERNAL_TAG, MessageList, condition_
 _EMPTY = np.zeros(0, dtype=np.int64)
 FORMAT_VERSION = 1
 """Version of the data written by :meth:`ClassifierSystem.to_dict`."""
-_TABLE_MAX_LENGTH = 10  # up to this message length, the match of every possible message is tabulated
+_CACHE_SIZE = 4096  # messages whose condition bitsets are kept between population changes
 _WEIGHT_FLOOR = 1e-6  # selection weight of a classifier whose bid is <= 0 (§2.3, proposed)
+
+
+def _both_matched(conditions: Sequence[tuple[int, int]]) -> int:
+    """Bitset of the classifiers whose two conditions are each matched by one of the messages."""
+    first = second = 0
+    for bits_first, bits_second in conditions:
+        first |= bits_first
+        second |= bits_second
+    return first & second
 
 
 def is_steady_state(energies: Sequence[float], window: int) -> bool:
@@ -53,20 +66,31 @@ class MatchSet:
 
     Attributes:
         message_list: The message list that was matched.
-        hits: Boolean array ``(len(message_list), 2 * n_classifiers)``: message j matches
-            condition c of classifier i at column ``c * n_classifiers + i``.
+        conditions: One ``(first, second)`` pair of bitsets per message: bit i of ``first`` is set
+            iff the message matches the first condition of classifier i.
         effector: MS-eff, the matched classifiers whose action is a motor message.
         internal: MS-int, the matched classifiers whose action is an internal message.
+        n_classifiers: |CS|.
     """
 
-    __slots__ = ("message_list", "hits", "effector", "internal")
+    __slots__ = ("message_list", "conditions", "effector", "internal", "n_classifiers")
 
-    def __init__(self, message_list: MessageList, hits: np.ndarray, effector: np.ndarray,
-                 internal: np.ndarray) -> None:
+    def __init__(self, message_list: MessageList, conditions: list[tuple[int, int]], effector: np.ndarray,
+                 internal: np.ndarray, n_classifiers: int) -> None:
         self.message_list = message_list
-        self.hits = hits
+        self.conditions = conditions
         self.effector = effector
         self.internal = internal
+        self.n_classifiers = n_classifiers
+
+    @property
+    def hits(self) -> np.ndarray:
+        """Boolean array ``(len(message_list), 2 * n_classifiers)``: message j matches condition c
+        of classifier i at column ``c * n_classifiers + i``."""
+        n, n_bytes = self.n_classifiers, (self.n_classifiers + 7) // 8
+        packed = b"".join(bits.to_bytes(n_bytes, "little") for pair in self.conditions for bits in pair)
+        hits = np.unpackbits(np.frombuffer(packed, dtype=np.uint8), bitorder="little")
+        return hits.reshape(len(self.conditions), 2, 8 * n_bytes)[:, :, :n].reshape(-1, 2 * n).astype(bool)
 
     @property
     def classifiers(self) -> np.ndarray:
@@ -262,20 +286,20 @@ class ClassifierSystem(BaseEstimator):
         self._effector_code = np.zeros(n, dtype=np.int64)
         self._bid_factor = np.full(n, float(self.bid_coefficient))
         self._has_hash = np.zeros(n, dtype=bool)
-        self._reward_stats = np.zeros((n, 3))  # per classifier: rewards received, their sum, sum of squares
+        self._n_bytes = (n + 7) // 8
+        self._effector_bits = self._internal_bits = 0  # bitsets of _is_effector, _is_internal
+        self._condition_bits: dict[int, tuple[int, int]] = {}  # message -> (first, second), see MatchSet
+        # per classifier: rewards received, their sum, sum of squares (plain floats: updated a few at a time)
+        self._reward_count, self._reward_sum, self._reward_squares = [0.0] * n, [0.0] * n, [0.0] * n
         self._n_varied = 0  # classifiers with two or more rewards
         self._reward_var = np.zeros(n)
         self._mutespec_var = np.zeros(n)
-        self._match_table: np.ndarray | None = None
-        if k <= _TABLE_MAX_LENGTH:
-            self._every_message = np.arange(1 << k, dtype=np.int64)[:, None]
-            self._match_table = (self._every_message & self._care) == self._value
         self._refresh(np.arange(n))
         self._posted: tuple[list[int], list[list[int]], int] = ([], [], 0)  # MLI and MLEFF for the next cycle
         self.message_list_: MessageList | None = None
         self.match_set_: MatchSet | None = None
         self._pending: tuple | None = None
-        self._energy: list[float] = []
+        self._restart_energy_window()
         self._since_ga = 0
         self.n_cycles_ = 0
         self.ga_cycles_: list[int] = []
@@ -328,10 +352,16 @@ class ClassifierSystem(BaseEstimator):
         if self.bid_specificity_exponent:
             specificity = (np.bitwise_count(care[0]) + np.bitwise_count(care[1])) / (2 * self.message_length)
             self._bid_factor[rows] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
-        self._n_varied -= int(np.count_nonzero(self._reward_stats[rows, 0] >= 2.0))
-        self._reward_stats[rows] = 0.0
+        self._effector_bits, self._internal_bits = self._bits(self._is_effector), self._bits(self._is_internal)
+        self._clear_reward_statistics(rows.tolist())
         self._reward_var[rows] = 0.0
         self._mutespec_var[rows] = 0.0
+
+    def _clear_reward_statistics(self, rows: list[int]) -> None:
+        for r in rows:
+            if self._reward_count[r] >= 2.0:
+                self._n_varied -= 1
+            self._reward_count[r] = self._reward_sum[r] = self._reward_squares[r] = 0.0
 
     def _refresh_few(self, rows: list[int]) -> None:
         tag_mask, code_mask, n = (1 << self.tag_length) - 1, (1 << self.effector_length) - 1, self.n_classifiers
@@ -340,17 +370,43 @@ class ClassifierSystem(BaseEstimator):
             effector = (action >> self._payload_shift) & tag_mask == self.effector_tag
             self._is_effector[r] = effector
             self._is_internal[r] = not effector
+            bit = 1 << r
+            if effector:
+                self._effector_bits, self._internal_bits = self._effector_bits | bit, self._internal_bits & ~bit
+            else:
+                self._effector_bits, self._internal_bits = self._effector_bits & ~bit, self._internal_bits | bit
             self._effector_code[r] = (action >> self._effector_shift) & code_mask
             care = int(self._care[r]), int(self._care[r + n])
             self._has_hash[r] = care[0] & care[1] != self._full
             if self.bid_specificity_exponent:
                 specificity = (care[0].bit_count() + care[1].bit_count()) / (2 * self.message_length)
                 self._bid_factor[r] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
-            if self._reward_stats[r, 0] >= 2.0:
-                self._n_varied -= 1
-            self._reward_stats[r] = 0.0
             self._reward_var[r] = 0.0
             self._mutespec_var[r] = 0.0
+        self._clear_reward_statistics(rows)
+
+    def _bits(self, mask: np.ndarray) -> int:
+        """The bitset of a boolean mask over the population."""
+        return int.from_bytes(np.packbits(mask, bitorder="little").tobytes(), "little")
+
+    def _indices(self, bits: int) -> np.ndarray:
+        """The sorted classifier indices of a bitset."""
+        if not bits:
+            return _EMPTY
+        packed = np.frombuffer(bits.to_bytes(self._n_bytes, "little"), dtype=np.uint8)
+        return np.unpackbits(packed, bitorder="little").nonzero()[0]
+
+    def _matches(self, message: int) -> tuple[int, int]:
+        """Bitsets of the classifiers whose first and second condition match ``message``, cached
+        until the population changes (a condition matches iff ``message & care == value``)."""
+        pair = self._condition_bits.get(message)
+        if pair is None:
+            hit = np.packbits(((message & self._care) == self._value).reshape(2, -1), axis=1, bitorder="little")
+            pair = int.from_bytes(hit[0].tobytes(), "little"), int.from_bytes(hit[1].tobytes(), "little")
+            if len(self._condition_bits) >= _CACHE_SIZE:
+                self._condition_bits.clear()
+            self._condition_bits[message] = pair
+        return pair
 
     def _write(self, rows: np.ndarray, care: np.ndarray, value: np.ndarray, action: np.ndarray,
                strength: np.ndarray | float) -> None:
@@ -359,9 +415,7 @@ class ClassifierSystem(BaseEstimator):
         self.value_[:, rows] = value & care
         self.action_[rows] = action
         self.strength_[rows] = strength
-        if self._match_table is not None:
-            columns = np.concatenate((rows, rows + self.n_classifiers))
-            self._match_table[:, columns] = (self._every_message & self._care[columns]) == self._value[columns]
+        self._condition_bits.clear()
         self._refresh(rows)
         gone = set(rows.tolist())
         posters = self._posted[1]
@@ -391,11 +445,12 @@ class ClassifierSystem(BaseEstimator):
         posted, posters, n_internal = self._posted
         message_list = MessageList(self._environment_messages(messages), posted, posters, n_internal)
         active = self.inhibition()
-        match_set = self.match(message_list, active)
+        active = None if active is None else self._bits(active)
+        match_set = self._match(message_list, active)
         if active is not None and match_set.effector.size == 0:
             # inhibition must not leave the effectors without a proposal: weak classifiers stand in
             active = None
-            match_set = self.match(message_list)
+            match_set = self._match(message_list, None)
         if not self._matched_by_environment(match_set, active):
             self.cover_detector(match_set)
         action, effector_winners = self.resolve_conflict(match_set)
@@ -435,36 +490,30 @@ class ClassifierSystem(BaseEstimator):
         return strength >= self.inhibition_threshold * float(np.add.reduce(strength)) / self.n_classifiers
 
     def match(self, message_list: MessageList, active: np.ndarray | None = None) -> MatchSet:
-        """Match every (active) classifier against every message in one vectorised expression.
+        """Match every (active) classifier against every message.
 
         A condition matches a message iff ``message & care == value``; a classifier is in the
-        match set iff each of its two conditions matches at least one message (L80, L351). For
-        messages of at most 10 bits that expression is kept evaluated for all 2^k messages, and a
-        cycle only takes the rows of its messages.
+        match set iff each of its two conditions matches at least one message (L80, L351). Each
+        message's matches are one NumPy expression over the population, kept as bitsets until the
+        population changes; a cycle then ORs and ANDs a few Python ints.
+
+        Args:
+            active: Optional boolean mask of the classifiers that may match (see :meth:`inhibition`).
         """
-        values = message_list.values
-        if self._match_table is not None:  # rows of the bitmask expression below, precomputed
-            hits = self._match_table.take(values, axis=0)
-        else:
-            hits = (values[:, None] & self._care) == self._value
-        either = hits.any(axis=0) if len(values) > 1 else hits[0]
-        n = self.n_classifiers
-        matched = either[:n] & either[n:]
+        return self._match(message_list, None if active is None else self._bits(active))
+
+    def _match(self, message_list: MessageList, active: int | None) -> MatchSet:
+        conditions = [self._matches(m) for m in message_list.messages]
+        matched = _both_matched(conditions)
         if active is not None:
             matched &= active
-        return MatchSet(message_list, hits, (matched & self._is_effector).nonzero()[0],
-                        (matched & self._is_internal).nonzero()[0])
+        return MatchSet(message_list, conditions, self._indices(matched & self._effector_bits),
+                        self._indices(matched & self._internal_bits), self.n_classifiers)
 
-    def _matched_by_environment(self, match_set: MatchSet, active: np.ndarray | None) -> bool:
+    def _matched_by_environment(self, match_set: MatchSet, active: int | None) -> bool:
         """Whether some active classifier has both conditions matched by MLENV messages alone."""
-        n_environment = match_set.message_list.n_environment
-        if n_environment == len(match_set.message_list):
-            return len(match_set) > 0
-        hits = match_set.hits
-        either = hits[:n_environment].any(axis=0) if n_environment > 1 else hits[0]
-        n = self.n_classifiers
-        by_environment = either[:n] & either[n:]
-        return bool(by_environment.any() if active is None else by_environment @ active)
+        by_environment = _both_matched(match_set.conditions[: match_set.message_list.n_environment])
+        return bool(by_environment if active is None else by_environment & active)
 
     def _bids(self, classifiers: np.ndarray) -> np.ndarray:
         """bid(C) = c_bid * spec(C)^beta * max(Str(C), 0) (§2.6.2, proposed)."""
@@ -586,13 +635,20 @@ class ClassifierSystem(BaseEstimator):
         n_environment = message_list.n_environment
         if len(message_list) == n_environment:
             return
-        # matching[j, w]: message j matches a condition of winner w (take: fancy indexing is slower)
-        both = match_set.hits.reshape(len(message_list), 2, self.n_classifiers).take(winners, axis=2)
-        matching = both[:, 0] | both[:, 1]
-        share = bids / np.add.reduce(matching, axis=0, dtype=np.float64)
-        for j, posters in enumerate(message_list.posters, start=n_environment):
+        # matching[j]: bitset of the classifiers with a condition matched by message j
+        matching = [first | second for first, second in match_set.conditions]
+        winners, shares = winners.tolist(), bids.tolist()
+        for i, w in enumerate(winners):
+            n_matching = 0
+            for bits in matching:
+                n_matching += bits >> w & 1
+            shares[i] /= n_matching
+        for bits, posters in zip(matching[n_environment:], message_list.posters):
             if posters:
-                payment = sum(share[matching[j]].tolist())
+                payment = 0
+                for w, share in zip(winners, shares):
+                    if bits >> w & 1:
+                        payment += share
                 if len(posters) == 1:
                     strength[posters[0]] += payment
                 else:
@@ -610,14 +666,21 @@ class ClassifierSystem(BaseEstimator):
         self.strength_[classifiers] += reward
         if self.mutespec_threshold is None:
             return
-        stats = self._reward_stats[classifiers] + (1.0, reward, reward * reward)
-        self._reward_stats[classifiers] = stats
-        count, total, squares = stats.T
-        self._n_varied += int(np.count_nonzero(count == 2.0))
-        mean = total / count
-        variance = squares / count - mean * mean  # rounding may leave -1e-15 for constant rewards
-        self._reward_var[classifiers] = variance
-        self._mutespec_var[classifiers] = variance * ((count >= self.mutespec_min_samples) & self._has_hash.take(classifiers))
+        count, total, squares = self._reward_count, self._reward_sum, self._reward_squares
+        square, min_samples = reward * reward, self.mutespec_min_samples
+        variances, oscillations = [], []
+        for r, has_hash in zip(classifiers.tolist(), self._has_hash.take(classifiers).tolist()):
+            n = count[r] = count[r] + 1.0
+            t = total[r] = total[r] + reward
+            q = squares[r] = squares[r] + square
+            mean = t / n
+            variance = q / n - mean * mean  # rounding may leave -1e-15 for constant rewards
+            variances.append(variance)
+            oscillations.append(variance if n >= min_samples and has_hash else variance * 0.0)
+            if n == 2.0:
+                self._n_varied += 1
+        self._reward_var.put(classifiers, variances)
+        self._mutespec_var.put(classifiers, oscillations)
 
     def tax(self) -> None:
         """Life tax (L86): every classifier loses ``life_tax`` of its strength each cycle."""
@@ -660,11 +723,28 @@ class ClassifierSystem(BaseEstimator):
         Steady state: the last k energies all lie within [min, max] of the k energies before them
         (k = ``energy_window``); the window restarts after every GA call.
         """
-        energy = self._energy
-        energy.append(float(np.add.reduce(self.strength_)))
-        if len(energy) > 2 * self.energy_window:
-            del energy[0]
-        return is_steady_state(energy, self.energy_window)
+        energy, t, window = float(np.add.reduce(self.strength_)), self._n_energies, self.energy_window
+        self._n_energies += 1
+        # Running max and min of the 2k window (monotonic queues of (energy, cycle), ties keep the
+        # older): the last k all lie within [min, max] of the k before them iff the window's
+        # first maximum and first minimum both fall among the older k; equals is_steady_state.
+        highs, lows = self._energy_highs, self._energy_lows
+        while highs and highs[-1][0] < energy:
+            highs.pop()
+        highs.append((energy, t))
+        while lows and lows[-1][0] > energy:
+            lows.pop()
+        lows.append((energy, t))
+        if highs[0][1] <= t - 2 * window:
+            highs.popleft()
+        if lows[0][1] <= t - 2 * window:
+            lows.popleft()
+        return t + 1 >= 2 * window and highs[0][1] <= t - window and lows[0][1] <= t - window
+
+    def _restart_energy_window(self) -> None:
+        self._energy_highs: deque[tuple[float, int]] = deque()
+        self._energy_lows: deque[tuple[float, int]] = deque()
+        self._n_energies = 0
 
     def ga(self) -> None:
         """The GA (L90-L95): the m strongest are mated at random, crossed at one point (Pc) and
@@ -690,7 +770,7 @@ class ClassifierSystem(BaseEstimator):
         self._write(weakest, care, value, action, strength)
         self.ga_cycles_.append(self.n_cycles_)
         self._since_ga = 0
-        self._energy.clear()
+        self._restart_energy_window()
 
     def _genomes(self, rows: np.ndarray) -> np.ndarray:
         """Symbol arrays ``(len(rows), 3k)``: conditions over {0, 1, 2=#}, then the action bits."""
@@ -737,9 +817,11 @@ class ClassifierSystem(BaseEstimator):
         row = np.array([int(strength.argmin())])
         self._write(row, care[:, None], (messages & care)[:, None], self._random_actions(1), self.strength_.mean())
         self.n_covered_ += 1
-        r = int(row[0])
-        columns = [r, r + self.n_classifiers]
-        match_set.hits[:, columns] = (match_set.message_list.values[:, None] & self._care[columns]) == self._value[columns]
+        r, n, bit = int(row[0]), self.n_classifiers, 1 << int(row[0])
+        care, value = (int(self._care[r]), int(self._care[r + n])), (int(self._value[r]), int(self._value[r + n]))
+        match_set.conditions = [
+            tuple(bits | bit if m & care[c] == value[c] else bits & ~bit for c, bits in enumerate(pair))
+            for m, pair in zip(match_set.message_list.messages, match_set.conditions)]
         if self._is_effector[r]:
             match_set.effector = np.append(match_set.effector, r)
         else:
