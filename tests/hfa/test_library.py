@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from hfa import START, Automaton, FeatureUse, State, Trainer, boolean, categorical, continuous, toroidal, trivial
@@ -392,7 +392,9 @@ def _loads_fully_or_refuses(path, text):
         names = library.names()
     except LibraryError as exc:
         assert str(exc).startswith(f"{path}: ")
+        event("refused")
         return
+    event("loaded")
     for name in names:
         auto = library.load(name)
         for e in auto.examples:
@@ -411,14 +413,17 @@ def test_property_a_mutated_document_is_loaded_or_refused_with_library_error(goo
         try:
             for key in parents:
                 node = node[key]
-            if data.draw(st.booleans()):
+            op = data.draw(st.sampled_from(["number", "value", "delete"]))
+            if op == "number":  # numbers keep most documents valid, so trees and examples get exercised
+                node[last] = data.draw(st.integers(-2, 20) | st.floats(-1e3, 1e3) | st.sampled_from([0.5, 1.0, 1e-300, 2**53]))
+            elif op == "value":
                 node[last] = data.draw(json_values)
             elif isinstance(node, dict):
                 del node[last]
             else:
                 node.pop(last)
-        except (KeyError, IndexError, TypeError):
-            continue  # an earlier mutation removed this place
+        except (KeyError, IndexError, TypeError, AttributeError):
+            continue  # an earlier mutation removed or replaced this place
     _loads_fully_or_refuses(tmp_path / "mutated.json", json.dumps(doc))
 
 
