@@ -6,7 +6,6 @@ import os
 import subprocess
 import sys
 import textwrap
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -288,7 +287,8 @@ BAD = {
     "unknown binding": (lambda text, doc: json.dumps(_set(doc, ("automata", "fetch", "states", "go", "bindings"), {"speed": "fast"})),
                         ["automata.fetch", "unknown parameter 'speed'"]),
     "feature bound to a missing parameter": (
-        lambda text, doc: json.dumps(_set(_set(_set(doc, (*A, "features", 4, "bindings"), {"to": "$nope"}), (*A, "examples"), []), (*A, "trees"), None)),
+        lambda text, doc: json.dumps(_set(_set(_set(doc, (*A, "features", 4, "bindings"), {"to": "$nope"}),
+                                               (*A, "examples"), []), (*A, "trees"), None)),
         ["automata.approach", "feature 'distance_to' binds 'to' to '$nope', not a parameter"]),
     "learner key": (lambda text, doc: json.dumps(_set(doc, (*A, "learner", "depth"), 3)), ["automata.approach", "learner"]),
     "absurd depth": (lambda text, doc: json.dumps(_set(doc, (*A, "learner", "max_depth"), 10**6)), ["automata.approach", "max_depth"]),
@@ -401,7 +401,8 @@ def _loads_fully_or_refuses(path, text):
             auto.transition(e.state, e.features)
 
 
-@settings(max_examples=300, deadline=None, derandomize=True, database=None, suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@settings(max_examples=300, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(data=st.data())
 def test_property_a_mutated_document_is_loaded_or_refused_with_library_error(good_text, tmp_path, data):
     doc = json.loads(good_text)
