@@ -35,7 +35,8 @@ from shaping.messages import EFFECTOR_TAG, INTERNAL_TAG, MessageList, condition_
 _EMPTY = np.zeros(0, dtype=np.int64)
 FORMAT_VERSION = 1
 """Version of the data written by :meth:`ClassifierSystem.to_dict`."""
-_CACHE_SIZE = 4096  # messages whose condition bitsets are kept between population changes
+_CACHE_SIZE = 4096  # messages whose condition bitsets are kept
+_PATCH_ROWS = 16  # a cached bitset is patched for up to this many rewritten classifiers, else recomputed
 _WEIGHT_FLOOR = 1e-6  # selection weight of a classifier whose bid is <= 0 (§2.3, proposed)
 
 
@@ -288,7 +289,8 @@ class ClassifierSystem(BaseEstimator):
         self._has_hash = np.zeros(n, dtype=bool)
         self._n_bytes = (n + 7) // 8
         self._effector_bits = self._internal_bits = 0  # bitsets of _is_effector, _is_internal
-        self._condition_bits: dict[int, tuple[int, int]] = {}  # message -> (first, second), see MatchSet
+        self._condition_bits: dict[int, tuple[tuple[int, int], int]] = {}  # message -> ((first, second), len(_written))
+        self._written: list[int] = []  # classifiers rewritten since the cache was emptied
         # per classifier: rewards received, their sum, sum of squares (plain floats: updated a few at a time)
         self._reward_count, self._reward_sum, self._reward_squares = [0.0] * n, [0.0] * n, [0.0] * n
         self._n_varied = 0  # classifiers with two or more rewards
@@ -389,23 +391,39 @@ class ClassifierSystem(BaseEstimator):
         """The bitset of a boolean mask over the population."""
         return int.from_bytes(np.packbits(mask, bitorder="little").tobytes(), "little")
 
-    def _indices(self, bits: int) -> np.ndarray:
-        """The sorted classifier indices of a bitset."""
-        if not bits:
-            return _EMPTY
-        packed = np.frombuffer(bits.to_bytes(self._n_bytes, "little"), dtype=np.uint8)
-        return np.unpackbits(packed, bitorder="little").nonzero()[0]
+    def _split_indices(self, first: int, second: int) -> tuple[np.ndarray, np.ndarray]:
+        """The sorted classifier indices of two bitsets, unpacked in one go."""
+        if not first | second:
+            return _EMPTY, _EMPTY
+        width = 8 * self._n_bytes
+        packed = np.frombuffer((first | second << width).to_bytes(2 * self._n_bytes, "little"), dtype=np.uint8)
+        indices = np.unpackbits(packed, bitorder="little").nonzero()[0]
+        n_first = first.bit_count()
+        return indices[:n_first], indices[n_first:] - width
 
     def _matches(self, message: int) -> tuple[int, int]:
-        """Bitsets of the classifiers whose first and second condition match ``message``, cached
-        until the population changes (a condition matches iff ``message & care == value``)."""
-        pair = self._condition_bits.get(message)
-        if pair is None:
+        """Bitsets of the classifiers whose first and second condition match ``message``.
+
+        A condition matches iff ``message & care == value``: one NumPy expression over the
+        population, cached per message; after covers and mutespec only the rewritten classifiers'
+        bits are redone, after a GA the cache is emptied.
+        """
+        written, entry = self._written, self._condition_bits.get(message)
+        if entry is not None and entry[1] == len(written):
+            return entry[0]
+        if entry is None or len(written) - entry[1] > _PATCH_ROWS:
             hit = np.packbits(((message & self._care) == self._value).reshape(2, -1), axis=1, bitorder="little")
             pair = int.from_bytes(hit[0].tobytes(), "little"), int.from_bytes(hit[1].tobytes(), "little")
             if len(self._condition_bits) >= _CACHE_SIZE:
                 self._condition_bits.clear()
-            self._condition_bits[message] = pair
+        else:
+            (first, second), care, value, n = entry[0], self._care, self._value, self.n_classifiers
+            for r in written[entry[1]:]:
+                bit = 1 << r
+                first = first | bit if message & care.item(r) == value.item(r) else first & ~bit
+                second = second | bit if message & care.item(r + n) == value.item(r + n) else second & ~bit
+            pair = first, second
+        self._condition_bits[message] = pair, len(written)
         return pair
 
     def _write(self, rows: np.ndarray, care: np.ndarray, value: np.ndarray, action: np.ndarray,
@@ -415,7 +433,11 @@ class ClassifierSystem(BaseEstimator):
         self.value_[:, rows] = value & care
         self.action_[rows] = action
         self.strength_[rows] = strength
-        self._condition_bits.clear()
+        if rows.size > _PATCH_ROWS or len(self._written) > _CACHE_SIZE:
+            self._condition_bits.clear()
+            self._written.clear()
+        else:
+            self._written.extend(rows.tolist())
         self._refresh(rows)
         gone = set(rows.tolist())
         posters = self._posted[1]
@@ -507,8 +529,8 @@ class ClassifierSystem(BaseEstimator):
         matched = _both_matched(conditions)
         if active is not None:
             matched &= active
-        return MatchSet(message_list, conditions, self._indices(matched & self._effector_bits),
-                        self._indices(matched & self._internal_bits), self.n_classifiers)
+        effector, internal = self._split_indices(matched & self._effector_bits, matched & self._internal_bits)
+        return MatchSet(message_list, conditions, effector, internal, self.n_classifiers)
 
     def _matched_by_environment(self, match_set: MatchSet, active: int | None) -> bool:
         """Whether some active classifier has both conditions matched by MLENV messages alone."""
@@ -569,7 +591,8 @@ class ClassifierSystem(BaseEstimator):
         if internal.size <= capacity:
             return internal
         if capacity == 1:
-            return internal[[self._roulette(internal)]]
+            winner = self._roulette(internal)
+            return internal[winner : winner + 1]
         bids = np.maximum(self._bids(internal), _WEIGHT_FLOOR)
         keys = np.log(self.rng_.random(internal.size)) / bids  # Efraimidis-Spirakis weighted sampling
         return internal[np.argpartition(-keys, capacity - 1)[:capacity]]
@@ -629,15 +652,15 @@ class ClassifierSystem(BaseEstimator):
         if winners.size == 0:
             return
         strength = self.strength_
-        bids = self._bids(winners)
-        strength[winners] -= bids
+        shares = self._bids(winners).tolist()
+        strength.put(winners, [s - bid for s, bid in zip(strength.take(winners).tolist(), shares)])
         message_list = match_set.message_list
         n_environment = message_list.n_environment
         if len(message_list) == n_environment:
             return
         # matching[j]: bitset of the classifiers with a condition matched by message j
         matching = [first | second for first, second in match_set.conditions]
-        winners, shares = winners.tolist(), bids.tolist()
+        winners = winners.tolist()
         for i, w in enumerate(winners):
             n_matching = 0
             for bits in matching:
@@ -649,10 +672,10 @@ class ClassifierSystem(BaseEstimator):
                 for w, share in zip(winners, shares):
                     if bits >> w & 1:
                         payment += share
-                if len(posters) == 1:
-                    strength[posters[0]] += payment
-                else:
-                    strength[posters] += payment / len(posters)
+                if len(posters) > 1:
+                    payment /= len(posters)
+                for p in posters:
+                    strength[p] = strength.item(p) + payment
 
     def reinforce(self, reinforcement: float, classifiers: np.ndarray) -> None:
         """Give the trainer's reinforcement to the classifiers whose messages selected the action.
