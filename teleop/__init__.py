@@ -6,6 +6,9 @@
 * :mod:`teleop.demonstrators` and :mod:`teleop.script` — scripted expert and novice demonstrators.
 * :mod:`teleop.evaluation` — ``hfa eval``: success and time to reach from the paper's start poses.
 * :class:`teleop.clock.RealtimeClock` — runs a session's clock at the world's pace for a person.
+* :mod:`teleop.recording` — the shipped demonstrations' recipes (``hfa record-demo``).
+* :mod:`teleop.worlds` — the world kinds files name (toy, humanoid), their starts and ground truth.
+* :mod:`teleop.events` — the records journals and demonstrations hold, and their validation.
 """
 
 from teleop.errors import DemoError, Error, JournalError, ReplayDiverged, SessionError

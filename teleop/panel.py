@@ -20,13 +20,13 @@ import time
 from collections import deque
 from pathlib import Path
 
-from hfa.behaviors.atomic import ATOMIC
 from teleop.panel_commands import Commands
 from teleop.panel_diagram import diagram_svg
 from teleop.panel_gui import Controls
 from teleop.panel_library import LibraryOps
 from teleop.panel_scene import FollowCamera, make_scene
 from teleop.panel_views import CameraViews, FeaturePlots, has_cameras
+from teleop.session import choices
 from teleop.worlds import make_world, outcome
 
 FRAME_S = 0.1
@@ -43,7 +43,8 @@ class Panel:
         self.server, self.world = server, world
         self.queue: queue.SimpleQueue = queue.SimpleQueue()
         self.trail: deque[str] = deque(maxlen=TRAIL)
-        self.controls = Controls(server, self.enqueue, behaviours=sorted(ATOMIC), features=[f.name for f in world.features])
+        offer = choices(world)
+        self.controls = Controls(server, self.enqueue, behaviours=offer["atomic"], features=[f["name"] for f in offer["features"]])
         self.scene, self.follow = make_scene(server, world), FollowCamera()
         with self.controls.live:
             self.plots = FeaturePlots(server.gui, world.features, tick_s=world.tick_s)
@@ -51,7 +52,7 @@ class Panel:
             self.cameras = CameraViews(server.gui, world) if has_cameras(world) else None
         self.controls.cameras.visible = self.cameras is not None
         self._shown_svg = None
-        library_ops = LibraryOps(library, self.controls)
+        library_ops = LibraryOps(library, self.controls, world)
         self.commands = Commands(self.controls, library_ops, world, world_spec, journal=journal, seed=seed)
 
     def enqueue(self, op: str, **args) -> None:

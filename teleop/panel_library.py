@@ -12,10 +12,10 @@ import json
 import tempfile
 from pathlib import Path
 
-from hfa.behaviors.atomic import ATOMIC
 from hfa.errors import LibraryError
 from hfa.library import FORMAT_VERSION, Library, parse
 from teleop.errors import SessionError
+from teleop.session import choices
 
 AUTOMATON = "automaton:"
 """How a state written as ``name=automaton:NAME`` names a library automaton."""
@@ -39,21 +39,22 @@ def parse_states(text: str) -> dict[str, dict[str, str]]:
 class LibraryOps:
     """What the library folder's buttons do, carried out by the control loop."""
 
-    def __init__(self, path: Path, controls) -> None:
-        self.path, self.controls = Path(path), controls
+    def __init__(self, path: Path, controls, world) -> None:
+        self.path, self.controls, self.world = Path(path), controls, world
         self.refresh()
 
     def refresh(self) -> None:
         """Show the library's automata in the list and among the behaviours a state may run."""
         c = self.controls
         try:
-            names = Library(self.path).names()
+            offer = choices(self.world, self.path)
+            names = offer["automata"]
             c.library_md.content = f"`{self.path}`: {len(names)} automata" if self.path.exists() else f"`{self.path}` (no file yet)"
         except LibraryError as exc:
-            names = []
+            offer, names = choices(self.world), []
             c.library_md.content = f"**The library cannot be read:** {exc}"
         c.entries.options = names or ["(empty)"]
-        c.behaviour.options = [*sorted(ATOMIC), *(AUTOMATON + n for n in names)]
+        c.behaviour.options = [*offer["atomic"], *(AUTOMATON + n for n in names)]
 
     def delete(self, name: str) -> None:
         Library(self.path).delete(name)
