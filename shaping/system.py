@@ -288,7 +288,7 @@ class ClassifierSystem(BaseEstimator):
         self._bid_factor = np.full(n, float(self.bid_coefficient))
         self._has_hash = np.zeros(n, dtype=bool)
         self._n_bytes = (n + 7) // 8
-        self._effector_bits = self._internal_bits = 0  # bitsets of _is_effector, _is_internal
+        self._effector_bits = self._internal_bits = self._hash_bits = 0  # bitsets of _is_effector, _is_internal, _has_hash
         self._condition_bits: dict[int, tuple[tuple[int, int], int]] = {}  # message -> ((first, second), len(_written))
         self._written: list[int] = []  # classifiers rewritten since the cache was emptied
         # per classifier: rewards received, their sum, sum of squares (plain floats: updated a few at a time)
@@ -355,6 +355,7 @@ class ClassifierSystem(BaseEstimator):
             specificity = (np.bitwise_count(care[0]) + np.bitwise_count(care[1])) / (2 * self.message_length)
             self._bid_factor[rows] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
         self._effector_bits, self._internal_bits = self._bits(self._is_effector), self._bits(self._is_internal)
+        self._hash_bits = self._bits(self._has_hash)
         self._clear_reward_statistics(rows.tolist())
         self._reward_var[rows] = 0.0
         self._mutespec_var[rows] = 0.0
@@ -379,7 +380,8 @@ class ClassifierSystem(BaseEstimator):
                 self._effector_bits, self._internal_bits = self._effector_bits & ~bit, self._internal_bits | bit
             self._effector_code[r] = (action >> self._effector_shift) & code_mask
             care = int(self._care[r]), int(self._care[r + n])
-            self._has_hash[r] = care[0] & care[1] != self._full
+            self._has_hash[r] = hashed = care[0] & care[1] != self._full
+            self._hash_bits = self._hash_bits | bit if hashed else self._hash_bits & ~bit
             if self.bid_specificity_exponent:
                 specificity = (care[0].bit_count() + care[1].bit_count()) / (2 * self.message_length)
                 self._bid_factor[r] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
@@ -428,11 +430,23 @@ class ClassifierSystem(BaseEstimator):
 
     def _write(self, rows: np.ndarray, care: np.ndarray, value: np.ndarray, action: np.ndarray,
                strength: np.ndarray | float) -> None:
-        """Overwrite the classifiers at ``rows`` (the population size stays |CS|)."""
-        self.care_[:, rows] = care
-        self.value_[:, rows] = value & care
-        self.action_[rows] = action
-        self.strength_[rows] = strength
+        """Overwrite the classifiers at ``rows`` (the population size stays |CS|).
+
+        ``care`` and ``value`` are ``(2, len(rows))``; ``strength`` is one value or one per row.
+        """
+        if rows.size <= 2:  # covers and mutespec: scalar stores beat NumPy's per-call overhead
+            n, per_row = self.n_classifiers, isinstance(strength, np.ndarray)
+            for j, r in enumerate(rows.tolist()):
+                for c in (0, 1):
+                    self._care[c * n + r] = care[c][j]
+                    self._value[c * n + r] = value[c][j] & care[c][j]
+                self.action_[r] = action[j]
+                self.strength_[r] = strength[j] if per_row else strength
+        else:
+            self.care_[:, rows] = care
+            self.value_[:, rows] = value & care
+            self.action_[rows] = action
+            self.strength_[rows] = strength
         if rows.size > _PATCH_ROWS or len(self._written) > _CACHE_SIZE:
             self._condition_bits.clear()
             self._written.clear()
@@ -652,8 +666,12 @@ class ClassifierSystem(BaseEstimator):
         if winners.size == 0:
             return
         strength = self.strength_
-        shares = self._bids(winners).tolist()
-        strength.put(winners, [s - bid for s, bid in zip(strength.take(winners).tolist(), shares)])
+        before = strength.take(winners).tolist()
+        if self.bid_specificity_exponent:
+            shares = [f * (s if s >= 0.0 else 0.0) for f, s in zip(self._bid_factor.take(winners).tolist(), before)]
+        else:
+            shares = [self.bid_coefficient * (s if s >= 0.0 else 0.0) for s in before]  # = _bids(winners)
+        strength.put(winners, [s - bid for s, bid in zip(before, shares)])
         message_list = match_set.message_list
         n_environment = message_list.n_environment
         if len(message_list) == n_environment:
@@ -686,20 +704,21 @@ class ClassifierSystem(BaseEstimator):
         if classifiers.size == 0:
             return
         reward = reinforcement / classifiers.size if self.share_reinforcement else reinforcement
-        self.strength_[classifiers] += reward
+        strength = self.strength_
+        strength.put(classifiers, [s + reward for s in strength.take(classifiers).tolist()])
         if self.mutespec_threshold is None:
             return
         count, total, squares = self._reward_count, self._reward_sum, self._reward_squares
-        square, min_samples = reward * reward, self.mutespec_min_samples
+        square, min_samples, hashed = reward * reward, self.mutespec_min_samples, self._hash_bits
         variances, oscillations = [], []
-        for r, has_hash in zip(classifiers.tolist(), self._has_hash.take(classifiers).tolist()):
+        for r in classifiers.tolist():
             n = count[r] = count[r] + 1.0
             t = total[r] = total[r] + reward
             q = squares[r] = squares[r] + square
             mean = t / n
             variance = q / n - mean * mean  # rounding may leave -1e-15 for constant rewards
             variances.append(variance)
-            oscillations.append(variance if n >= min_samples and has_hash else variance * 0.0)
+            oscillations.append(variance if n >= min_samples and hashed >> r & 1 else variance * 0.0)
             if n == 2.0:
                 self._n_varied += 1
         self._reward_var.put(classifiers, variances)
@@ -907,8 +926,8 @@ class ClassifierSystem(BaseEstimator):
         strength = self.strength_
         weakest = sorted(np.argpartition(strength, 2)[:3].tolist(), key=strength.__getitem__)
         rows = np.array([r for r in weakest if r != parent][:2])
-        self._write(rows, np.array([care, care]).T, np.array([value, with_one]).T,
-                    np.full(2, self.action_[parent]), strength[parent])
+        self._write(rows, [[care[0]] * 2, [care[1]] * 2], [[value[0], with_one[0]], [value[1], with_one[1]]],
+                    [int(self.action_[parent])] * 2, strength.item(parent))
         self._refresh_few([parent])
         self.n_mutespec_ += 1
         return parent
