@@ -42,6 +42,24 @@ def build(world_spec: Mapping[str, Any], sessions: Sequence[Session], *, note: s
     return check(doc, "<demonstration>")
 
 
+def from_journals(paths: Sequence[str | os.PathLike], *, note: str = "") -> dict[str, Any]:
+    """The demonstration of the sessions the journals record, in order (each is resumed, so replayed)."""
+    from teleop.journal import resume
+
+    sessions = []
+    try:
+        for path in paths:
+            session, _ = resume(path)
+            sessions.append(session)
+        spec = sessions[0].records[0]["world"] if sessions else None
+        if spec is None:
+            raise DemoError(f"{paths[0] if paths else 'no journal'}: the journal names no world kind, so it cannot be replayed")
+        return build(spec, sessions, note=note)
+    finally:
+        for session in sessions:
+            session.close()
+
+
 def write(path: str | os.PathLike, demo: Mapping[str, Any]) -> None:
     """Write a demonstration atomically (it is checked first)."""
     check(demo, str(path))

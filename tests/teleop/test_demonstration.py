@@ -118,3 +118,25 @@ def test_hfa_record_demo_with_a_novice_writes_a_demonstration_that_replays(tmp_p
     assert "novice (reaction 0.6 s, error rate 0.3" in demo["note"]
     assert (tmp_path / "ball_servo.jsonl").exists()
     assert demonstration.replay(demo, library=tmp_path / "lib.json")[0]["examples_match"] is True
+
+
+def test_journals_of_a_person_s_sessions_become_a_demonstration(tmp_path):
+    from teleop import Journal, Session
+    from teleop.recording import BALL_SERVO_FEATURES, BALL_SERVO_STATES
+
+    lib = tmp_path / "lib.json"
+    s = Session(make_world(TOY), name="servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES, library=lib, seed=3, start=3,
+                world_spec=TOY, observers=[Journal(tmp_path / "a.jsonl")])
+    s.direct("forwardR")
+    s.step(30)
+    s.direct("right")
+    s.step(7)
+    s.undo()
+    s.step(3)
+    s.save()
+    s.close()
+    demo = demonstration.from_journals([tmp_path / "a.jsonl"], note="by hand")
+    assert [e["op"] for e in demo["phases"][0]["events"]] == ["direct", "direct", "undo", "save"]
+    phases = demonstration.replay(demo, library=tmp_path / "again.json")
+    assert phases[0]["examples_match"] and phases[0]["n_examples"] == 2
+    assert Library(tmp_path / "again.json").entry("servo") == Library(lib).entry("servo")
