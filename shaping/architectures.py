@@ -51,7 +51,7 @@ class Decision:
         chain: Modules from the top switch down to the basic module whose command was executed.
         actions: Each module's full action (command or selection, then upward bits), None if it
             had no effector message.
-        selected: For each switch, the module it selected.
+        selected: For each switch, the module it selected (on the chain or not).
     """
 
     command: int | None
@@ -307,12 +307,13 @@ class Architecture:
             actions[name] = self.modules[name].act(messages)
             self._cover_if_stuck(name)
         self._acted = self.order
-        chain, selected, node = [self.root], {}, self.root
+        selected = {}
+        for name in self.switches:
+            children = self.specs[name]["selects"]
+            selected[name] = children[(self.split(name, actions[name])[0] or 0) % len(children)]
+        chain, node = [self.root], self.root
         while self.is_switch(node):
-            code, _ = self.split(node, actions[node])
-            children = self.specs[node]["selects"]
-            node = children[(code or 0) % len(children)]
-            selected[chain[-1]] = node
+            node = selected[node]
             chain.append(node)
         command, _ = self.split(node, actions[node])
         return Decision(command, tuple(chain), actions, selected)

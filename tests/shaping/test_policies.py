@@ -48,7 +48,8 @@ def test_holistic_and_modular_phase_lists():
     assert (switches.learning, switches.drive, switches.reinforcement) == (("switch",), "architecture", "own")
     w = ChaseFeedEscapeWorld()
     three = Architecture(three_level_switch({"chase": ["light_eyes"], "feed": ["food_eyes"], "escape": ["predator_eyes"]},
-                                            ("chase", "feed")), sensors=w.sensor_widths, motor_bits=4, n_classifiers=20)
+                                            ("chase", "feed")), sensors=w.sensor_widths, motor_bits=4, n_classifiers=20,
+                         random_state=0)
     two_phase = modular(three, basic_cycles=5, switch_cycles=5)
     three_phase = modular(three, basic_cycles=5, switch_cycles=5, three_phase=True, final_cycles=3)
     assert [p.learning for p in two_phase] == [("chase", "feed", "escape"), ("SW1", "SW2")]
@@ -83,11 +84,13 @@ def test_sessions_are_deterministic_and_test_counts_per_goal():
     assert set(results[0][1]) <= {"global", "chase", "escape"}
 
 
-def test_modular_switch_reinforcement_follows_the_priority_of_its_subtree():
+@pytest.mark.parametrize("seed", range(6))
+def test_modular_switch_reinforcement_follows_the_priority_of_its_subtree(seed):
     w = ChaseFeedEscapeWorld()
     arch = Architecture(three_level_switch({"chase": ["light_eyes"], "feed": ["food_eyes"], "escape": ["predator_eyes"]},
-                                           ("chase", "feed")), sensors=w.sensor_widths, motor_bits=4, n_classifiers=20)
-    session = Session(ChaseFeedEscapeWorld, ChaseFeedEscapeTrainer(), arch, seed=0)
+                                           ("chase", "feed")), sensors=w.sensor_widths, motor_bits=4, n_classifiers=20,
+                        random_state=seed)
+    session = Session(ChaseFeedEscapeWorld, ChaseFeedEscapeTrainer(), arch, seed=seed)
     session.world.reset(seed=0, options={"pose": (100.0, 100.0, 0.0), "food": (110.0, 100.0), "predator": True,
                                          "predator_xy": (0.0, 100.0)})
     decision = arch.act(session.world.sensors())
