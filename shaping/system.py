@@ -574,7 +574,10 @@ class ClassifierSystem(BaseEstimator):
         weights = self.strength_.take(classifiers)
         if self.bid_specificity_exponent:
             weights = weights * self._bid_factor.take(classifiers) / self.bid_coefficient
-        cumulative = list(accumulate(np.maximum(weights, _WEIGHT_FLOOR / self.bid_coefficient).tolist()))
+        weights, floor = weights.tolist(), _WEIGHT_FLOOR / self.bid_coefficient
+        if min(weights) < floor:
+            weights = [w if w >= floor else floor for w in weights]
+        cumulative = list(accumulate(weights))
         return bisect_right(cumulative, self._uniform() * cumulative[-1])
 
     def resolve_conflict(self, match_set: MatchSet) -> tuple[int | None, np.ndarray]:
@@ -676,20 +679,13 @@ class ClassifierSystem(BaseEstimator):
         n_environment = message_list.n_environment
         if len(message_list) == n_environment:
             return
-        # matching[j]: bitset of the classifiers with a condition matched by message j
-        matching = [first | second for first, second in match_set.conditions]
+        # matching[j][i]: message j matches a condition of winner i
         winners = winners.tolist()
-        for i, w in enumerate(winners):
-            n_matching = 0
-            for bits in matching:
-                n_matching += bits >> w & 1
-            shares[i] /= n_matching
-        for bits, posters in zip(matching[n_environment:], message_list.posters):
+        matching = [[bits >> w & 1 for w in winners] for bits in (first | second for first, second in match_set.conditions)]
+        shares = [bid / n_matching for bid, n_matching in zip(shares, map(sum, zip(*matching)))]
+        for matched, posters in zip(matching[n_environment:], message_list.posters):
             if posters:
-                payment = 0
-                for w, share in zip(winners, shares):
-                    if bits >> w & 1:
-                        payment += share
+                payment = sum([share for share, hit in zip(shares, matched) if hit])
                 if len(posters) > 1:
                     payment /= len(posters)
                 for p in posters:
