@@ -11,7 +11,8 @@ from its journal meets the same demonstrator it had.
 * :class:`NoviceDemonstrator` is the expert with a settable delay and error rate: an error is a
   wrong button or a late one.
 * :class:`StopWhenBigDemonstrator` teaches the hierarchy's top level: approach until the ball is
-  big enough in the frame, then stop.
+  big enough in the frame, then stop (or, given the servo protocol, the same task as one
+  monolithic automaton).
 """
 
 from __future__ import annotations
@@ -89,6 +90,11 @@ class NoviceDemonstrator:
         self.seed = seed
         self.expert = ExpertDemonstrator(reaction_s=reaction_s, protocol=protocol)
 
+    @property
+    def protocol(self) -> ForwardLRDemonstrator:
+        """The protocol the novice tries to follow."""
+        return self.expert.protocol
+
     def act(self, session) -> str | None:
         want = self.expert.act(session)
         if want is None:
@@ -114,18 +120,21 @@ class StopWhenBigDemonstrator:
     Args:
         stop_size_px: Ball size (bounding-box area, native pixels) at which to stop.
         approach, stop: The two states' names.
+        servo: Teach a monolithic automaton instead: while not stopping, direct what this
+            forwardL/forwardR protocol chooses (the paper's hierarchy study, variant a).
         hysteresis: Once stopped, go on approaching only if the size falls below this share of the threshold.
         reaction_s: Reaction delay.
     """
 
-    def __init__(self, *, stop_size_px: float, approach: str = "approach", stop: str = "stop", hysteresis: float = 0.7,
-                 reaction_s: float = HUMAN_REACTION_S) -> None:
+    def __init__(self, *, stop_size_px: float, approach: str = "approach", stop: str = "stop",
+                 servo: ForwardLRDemonstrator | None = None, hysteresis: float = 0.7, reaction_s: float = HUMAN_REACTION_S) -> None:
         _check_delay(reaction_s)
         if isinstance(stop_size_px, bool) or not isinstance(stop_size_px, (int, float)) or not 0 < stop_size_px < math.inf:
             raise ValueError(f"stop_size_px must be a positive number, got {stop_size_px!r}")
         self.stop_size_px = stop_size_px
         self.approach = approach
         self.stop = stop
+        self.servo = servo
         self.hysteresis = hysteresis
         self.reaction_s = reaction_s
 
@@ -133,7 +142,9 @@ class StopWhenBigDemonstrator:
         """The state the robot should be in."""
         size = features["ball_size"] if features["ball_visible"] else 0.0
         threshold = self.stop_size_px * (self.hysteresis if current == self.stop else 1.0)
-        return self.stop if size >= threshold else self.approach
+        if size >= threshold:
+            return self.stop
+        return self.approach if self.servo is None else self.servo.choose(current, features)
 
     def act(self, session) -> str | None:
         want = self.choose(session.state, _seen(session, self.reaction_s))

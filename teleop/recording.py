@@ -9,6 +9,9 @@ it drives, from the paper's three start poses:
 * ``approach-and-stop``: the paper's hierarchy. Phase 1 trains and saves ``approach`` (the same
   4-state servo); phase 2 trains ``approach_and_stop`` with the states ``approach`` (the saved
   automaton) and ``stop``, over the ball's size: approach until the ball is big enough, then stop.
+* ``monolithic-approach-and-stop``: the same task as one 5-state automaton over the episodes of
+  both hierarchy phases (the paper's comparison; not shipped). A novice's mistakes apply to the
+  servo phase only; the stop rule is always the expert's.
 """
 
 from __future__ import annotations
@@ -79,7 +82,19 @@ def describe(demonstrator) -> str:
     return f"the scripted expert (reaction {demonstrator.reaction_s} s)"
 
 
-RECIPES: dict[str, Callable[..., list[Session]]] = {"ball-servo": ball_servo, "approach-and-stop": approach_and_stop}
+def monolithic_approach_and_stop(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None) -> list[Session]:
+    """The same task as one automaton (left, right, forwardL, forwardR, stop over x, visibility and size),
+    taught over the hierarchy's episodes: the paper's comparison (variant a)."""
+    s = _session(world, spec, library, journal_dir, SERVO_PLAN[0], name="approach_and_stop_flat",
+                 states={**BALL_SERVO_STATES, "stop": "stop"}, features=(*BALL_SERVO_FEATURES, "ball_size"))
+    teacher = StopWhenBigDemonstrator(stop_size_px=ball_size_at(STOP_DISTANCE_M), servo=demonstrator.protocol,
+                                      reaction_s=demonstrator.reaction_s)
+    plan = [Episode(seed=e.seed, start=e.start, test=e.test, end_state="stop", time_limit_s=45.0) for e in APPROACH_PLAN + STOP_PLAN]
+    return [_play(s, teacher, plan, on_tick)]
+
+
+RECIPES: dict[str, Callable[..., list[Session]]] = {"ball-servo": ball_servo, "approach-and-stop": approach_and_stop,
+                                                    "monolithic-approach-and-stop": monolithic_approach_and_stop}
 
 
 def record(recipe: str, *, world: Mapping[str, Any], library: str | os.PathLike, demonstrator=None, journal_dir=None,

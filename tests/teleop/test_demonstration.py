@@ -140,3 +140,18 @@ def test_journals_of_a_person_s_sessions_become_a_demonstration(tmp_path):
     phases = demonstration.replay(demo, library=tmp_path / "again.json")
     assert phases[0]["examples_match"] and phases[0]["n_examples"] == 2
     assert Library(tmp_path / "again.json").entry("servo") == Library(lib).entry("servo")
+
+
+def test_the_monolithic_variant_teaches_the_same_task_in_one_automaton(tmp_path):
+    demo = record("monolithic-approach-and-stop", world=TOY, library=tmp_path / "rec.json")
+    (phase,) = demo["phases"]
+    assert set(phase["states"]) == {"left", "right", "forwardL", "forwardR", "stop"}
+    assert [f["name"] for f in phase["features"]] == ["ball_x", "ball_visible", "ball_size"]
+    flat = Library(tmp_path / "rec.json").load("approach_and_stop_flat")
+    world = make_world(TOY)
+    world.reset(seed=8, options={"pose": (-1.4, 0.0, -0.35)})
+    flat.start(world)
+    for _ in range(600):
+        flat.pulse(world)
+        world.tick()
+    assert flat.current == "stop" and 0.15 < world.distance() < 0.40
