@@ -31,7 +31,7 @@ class GaitParams:
     """One step (half a cycle)."""
     double_support: float = 0.2
     """Fraction of each step with both feet on the ground."""
-    lift_m: float = 0.018
+    lift_m: float = 0.014
     height_m: float = 0.155
     """Hip-pitch axis above the soles."""
     foot_x_m: float = 0.0
@@ -44,7 +44,7 @@ class GaitParams:
     """Turn of a sole relative to the hips during one ground phase (positive: the robot turns left)."""
     ramp_s: float = 0.6
     """Time for the amplitude, step length or turn to go from zero to full."""
-    gyro_roll_gain: float = 0.03
+    gyro_roll_gain: float = 0.05
     """Ankle-roll target offset per torso roll rate (rad per rad/s): damps rocking."""
     heading_gain: float = 0.5
     """While walking forward: turn per step (rad) per radian of heading lost since the walk began
