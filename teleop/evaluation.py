@@ -1,7 +1,6 @@
 """``hfa eval``: run a library automaton from start poses, as the paper's Fig. 5 evaluation.
 
-Each trial builds (once per worker process) the world, resets it with the trial's seed at a start
-pose, loads the automaton fresh from the library and lets it drive until the robot reaches the
+Each trial builds a fresh world, resets it with the trial's seed at a start pose, loads the automaton fresh from the library and lets it drive until the robot reaches the
 ball, falls, or the time limit passes. The automaton only needs an :class:`hfa.world.World`, so
 the same evaluation serves the toy world and the humanoid. Trials run in parallel through
 :func:`hfa.runner.run_trials`; results go to JSON and CSV, and a PNG has one time-to-reach
@@ -30,17 +29,6 @@ STOP_BAND_M = (0.15, 0.40)
 """Goal ``stop``: where the robot must stand, from the ball (the hierarchy task: short of it, not on it)."""
 HOLD_S = 2.0
 """Goal ``stop``: standing still this long ends the run."""
-
-_WORLDS: dict[str, Any] = {}
-"""The world each worker process reuses across its trials (building a humanoid world costs)."""
-
-
-def _world(spec: Mapping[str, Any]):
-    key = json.dumps(spec, sort_keys=True)
-    if key not in _WORLDS:
-        _WORLDS[key] = worlds.make_world(spec)
-    return _WORLDS[key]
-
 
 def active_leaf(behavior: Behavior) -> Behavior:
     """The atomic behaviour running at the bottom of a hierarchy."""
@@ -78,9 +66,14 @@ def run_episode(automaton: Automaton, world, *, time_limit_s: float, goal: str =
 
 
 def _trial(seed: int, *, library: str, name: str, world: Mapping[str, Any], start: Any, **run: Any) -> dict[str, Any]:
-    w = _world(world)
-    worlds.reset(w, seed=seed, start=start)
-    return {"seed": seed, **run_episode(Library(library).load(name), w, **run)}
+    # A fresh world per trial (0.2 s for the humanoid): a trial's result must not depend on which
+    # trials the same worker ran before, and a reused humanoid world carries state across resets.
+    w = worlds.make_world(world)
+    try:
+        worlds.reset(w, seed=seed, start=start)
+        return {"seed": seed, **run_episode(Library(library).load(name), w, **run)}
+    finally:
+        worlds.close(w)
 
 
 def _median(values: Sequence[float]) -> float | None:

@@ -14,12 +14,9 @@ from pathlib import Path
 from hfa.errors import Error
 from teleop.errors import SessionError
 from teleop.journal import Journal, resume
-from teleop.panel_gui import DEFAULT_STATES
+from teleop.panel_gui import DEFAULT_FEATURES, DEFAULT_STATES
 from teleop.panel_library import LibraryOps, parse_states
 from teleop.session import Session
-
-DEFAULT_FEATURES = ["ball_x", "ball_visible"]
-"""The features of the first automaton offered: where the ball is in the frame, and whether it is seen."""
 
 
 class Commands:
@@ -93,7 +90,7 @@ class Commands:
         self.message = str(report)
 
     def _op_fresh(self) -> None:
-        self._op_create(name="ball_servo", states=DEFAULT_STATES, features=DEFAULT_FEATURES)
+        self._op_create(name="ball_servo", states=DEFAULT_STATES, features=list(DEFAULT_FEATURES))
 
     # -- directives ----------------------------------------------------------------------------
     def _session(self) -> Session:

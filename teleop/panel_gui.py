@@ -2,8 +2,8 @@
 
 viser runs callbacks on worker threads, so none of them touches the session or the world: each
 puts ``(op, arguments)`` on a queue that the control loop (:mod:`teleop.panel`) drains between
-ticks. The loop calls :meth:`Controls.show` with what to display. Every element is created on
-the server's GUI, so every browser tab shows the same session.
+ticks, and writes what to display into the handles kept here (``status``, ``diagram``, ...).
+Every element is created on the server's GUI, so every browser tab shows the same session.
 
 Keyboard: viser 1.1 has no per-button key bindings, but its command palette (Ctrl/Cmd+K) takes
 commands with a hotkey, which fire when no text field has the focus. State ``i`` of the
@@ -17,6 +17,8 @@ from typing import Any, Callable
 
 DEFAULT_STATES = "left=turn_left, right=turn_right, forwardL=walk_forward, forwardR=walk_forward"
 """The paper's ball-servo automaton, offered as the first automaton to train."""
+DEFAULT_FEATURES = ("ball_x", "ball_visible")
+"""Its features: where the ball is across the image, and whether it is seen."""
 FLAG_KEYS = {"start": "0", "done": "D", "failed": "F"}
 
 
@@ -89,7 +91,7 @@ class Controls:
         self.behaviour = gui.add_dropdown("Behaviour", behaviours, initial_value=behaviours[0])
         self.state_name = gui.add_text("State name", "")
         gui.add_button("Add this state").on_click(lambda _: self._add_state())
-        self.features = {f: gui.add_checkbox(f, f in ("ball_x", "ball_visible")) for f in features}
+        self.features = {f: gui.add_checkbox(f, f in DEFAULT_FEATURES) for f in features}
         gui.add_button("Create", color="green").on_click(lambda _: self.enqueue(
             "create", name=self.name.value, states=self.states.value,
             features=[f for f, box in self.features.items() if box.value]))
