@@ -539,7 +539,11 @@ class ClassifierSystem(BaseEstimator):
         return self._match(message_list, None if active is None else self._bits(active))
 
     def _match(self, message_list: MessageList, active: int | None) -> MatchSet:
-        conditions = [self._matches(m) for m in message_list.messages]
+        cache, n_written = self._condition_bits, len(self._written)
+        conditions = []
+        for m in message_list.messages:  # the cache hit of _matches, inlined
+            entry = cache.get(m)
+            conditions.append(entry[0] if entry is not None and entry[1] == n_written else self._matches(m))
         matched = _both_matched(conditions)
         if active is not None:
             matched &= active
@@ -706,19 +710,16 @@ class ClassifierSystem(BaseEstimator):
             return
         count, total, squares = self._reward_count, self._reward_sum, self._reward_squares
         square, min_samples, hashed = reward * reward, self.mutespec_min_samples, self._hash_bits
-        variances, oscillations = [], []
+        reward_var, mutespec_var = self._reward_var, self._mutespec_var
         for r in classifiers.tolist():
             n = count[r] = count[r] + 1.0
             t = total[r] = total[r] + reward
             q = squares[r] = squares[r] + square
             mean = t / n
-            variance = q / n - mean * mean  # rounding may leave -1e-15 for constant rewards
-            variances.append(variance)
-            oscillations.append(variance if n >= min_samples and hashed >> r & 1 else variance * 0.0)
+            reward_var[r] = variance = q / n - mean * mean  # rounding may leave -1e-15 for constant rewards
+            mutespec_var[r] = variance if n >= min_samples and hashed >> r & 1 else variance * 0.0
             if n == 2.0:
                 self._n_varied += 1
-        self._reward_var.put(classifiers, variances)
-        self._mutespec_var.put(classifiers, oscillations)
 
     def tax(self) -> None:
         """Life tax (L86): every classifier loses ``life_tax`` of its strength each cycle."""
@@ -908,7 +909,7 @@ class ClassifierSystem(BaseEstimator):
         if self.mutespec_threshold is None:
             return None
         parent = int(self._mutespec_var.argmax())
-        variance = float(self._mutespec_var[parent])
+        variance = self._mutespec_var.item(parent)
         if variance <= 0.0 or variance < self.mutespec_threshold * float(np.add.reduce(self._reward_var)) / self._n_varied:
             return None
         n = self.n_classifiers
