@@ -159,6 +159,10 @@ class ClassifierSystem(BaseEstimator):
         inhibition_threshold: h, a classifier is not matched while its strength is below h times
             the mean strength (0.25-0.35, L111; default 0.3). None disables inhibition (LCS0).
         random_state: Seed or Generator; the same seed and inputs give the same run.
+        match_effector_messages: True (default, L80): the effector messages that chose the last
+            action (MLEFF) are matched next cycle with MLENV and MLI. False: they are not, so a
+            stimulus-response module answers its input only; the book's switch-architecture rules
+            (L846 note 5: 15, 18 and 6 bits) leave no room for tagging actions.
 
     Attributes:
         care_: ``(2, n_classifiers)`` int64, care masks of the two conditions (1 = symbol 0/1).
@@ -201,6 +205,7 @@ class ClassifierSystem(BaseEstimator):
         "mutespec_min_samples": (Interval(2, None, integer=True),),
         "inhibition_threshold": (Options((None,)), Interval(0, 1, high_open=True)),
         "random_state": (RandomState(),),
+        "match_effector_messages": (Options((True, False)),),
     }
 
     def __init__(self, *, n_classifiers: int = 300, message_length: int = 6, tag_length: int = 2,
@@ -212,7 +217,8 @@ class ClassifierSystem(BaseEstimator):
                  mutation_probability: float = 0.01, hash_probability: float = 0.33, effector_fraction: float = 0.9,
                  cover_effector_probability: float = 0.1, mutespec_threshold: float | None = 1.25,
                  mutespec_min_samples: int = 10, inhibition_threshold: float | None = 0.3,
-                 random_state: int | np.random.Generator | None = None) -> None:
+                 random_state: int | np.random.Generator | None = None,
+                 match_effector_messages: bool = True) -> None:
         self.n_classifiers = n_classifiers
         self.message_length = message_length
         self.tag_length = tag_length
@@ -239,6 +245,7 @@ class ClassifierSystem(BaseEstimator):
         self.mutespec_min_samples = mutespec_min_samples
         self.inhibition_threshold = inhibition_threshold
         self.random_state = random_state
+        self.match_effector_messages = match_effector_messages
 
     @classmethod
     def lcs0(cls, **params: Any) -> "ClassifierSystem":
@@ -640,7 +647,7 @@ class ClassifierSystem(BaseEstimator):
             self.bucket_brigade(match_set, winners)
             self.reinforce(reinforcement, effector_winners)
             self.tax()
-        self._posted = self._post(internal_winners, effector_winners)
+        self._posted = self._post(internal_winners, effector_winners if self.match_effector_messages else _EMPTY)
         self.n_cycles_ += 1
         if reinforcement is not None:
             self._discover_rules()

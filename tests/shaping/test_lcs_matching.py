@@ -1,6 +1,7 @@
 """Matching against a naive string reference, and the match-set semantics of L80 and L351."""
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -83,3 +84,15 @@ def test_inhibited_effectors_stand_in_when_no_active_one_matches():
     assert lcs.inhibition().tolist() == [False, True, True]
     assert lcs.act(0) == 0b1010
     assert lcs.winners_[0].tolist() == [0]
+
+
+@pytest.mark.parametrize("feedback", [True, False])
+def test_effector_messages_are_matched_next_cycle_only_when_asked(feedback):
+    # every rule answers the sensor message; the "10####" conditions are matched only by an effector message
+    rules = [("00####", "00####", "101111")] * 3 + [("00####", "10####", "100101")] * 3
+    lcs = ClassifierSystem(n_classifiers=6, ga_n_replaced=1, match_effector_messages=feedback, random_state=0).reset(rules=rules)
+    assert lcs.act(0b000100) == 0b1111  # first cycle: no MLEFF yet, only the first three rules match
+    lcs.learn(None)
+    lcs.act(0b000100)
+    assert lcs.message_list_.messages == ([0b000100, 0b101111] if feedback else [0b000100])
+    assert len(lcs.match_set_) == (6 if feedback else 3)
