@@ -30,12 +30,12 @@ from shaping.sessions import Session
 from shaping.trainers import ChaseEscapeTrainer, ChaseFeedEscapeTrainer, ChaseTrainer, SearchTrainer
 from shaping.worlds import ChaseEscapeWorld, ChaseFeedEscapeWorld, ChaseWorld, SearchWorld
 
-LCS_PARAMS = {"effector_fraction": 1.0, "hash_probability": 0.1, "life_tax": 0.0005}
-"""ClassifierSystem settings of these experiments (see docs/shaping-reproduction.md): S-R tasks
-need no internal messages (L290); conditions with few ``#`` do not latch onto the previous
-cycle's effector message, which froze switches into repeating their last choice; and a tenth of
-the proposed life tax keeps the rules of rare situations alive (at 0.005 they sink under the
-inhibition threshold, and a frozen test session then meets those situations with junk rules)."""
+LCS_PARAMS = {"effector_fraction": 1.0, "match_effector_messages": False}
+"""ClassifierSystem settings of every architecture in these experiments, the same for all (see
+docs/shaping-reproduction.md): the notes' p_# = 0.33 and life tax 0.005 (the ClassifierSystem
+defaults); no internal classifiers, as S-R tasks need no internal messages (L290); and rules that
+read their input only, not last cycle's effector message (the switch architecture's rule lengths,
+L846 note 5, leave no room for tagging actions)."""
 JUDGE = "intention"
 """Moves are judged against where the objects are when the mouse moves (see shaping.chase)."""
 CURVE_WINDOW = 250

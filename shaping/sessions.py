@@ -9,9 +9,9 @@ Credit under global reinforcement goes to the modules on the executed chain (the
 chose and the basic module whose command ran); modules off the chain perform without learning
 that cycle (notes C.2 #16). Under modular reinforcement a basic module is rewarded when its
 upward bit says whether its behaviour's releaser is present ("whether the sending ICS wants to
-do something", L204) and its move is correct for its behaviour, or, with the releaser absent, it
-proposes to stand still; a switch is rewarded
-when it selects the module under which the highest-priority active behaviour of its subtree lies.
+do something", L204) and, while the releaser is present, its move is correct for its behaviour
+(a trainer such as RP-Escape judges moves only while its releaser is present, L363); a switch is
+rewarded when it selects the module under which the highest-priority active behaviour of its subtree lies.
 """
 
 from __future__ import annotations
@@ -116,8 +116,7 @@ class Session:
         upward = arch.output_bits(name)[1]
         if not active and not upward:
             return None
-        command, _ = arch.split(name, action)
-        fits = program.correct(behaviour, move) if active else command is None or self.world.stands_still(command)
+        fits = not active or program.correct(behaviour, move)  # moves are judged only while the releaser is present
         return program.reinforcement(up == _wanted_bits(active, upward) and fits)
 
     # ------------------------------------------------------------------ phases
@@ -139,7 +138,7 @@ class Session:
 
     def _run_alone(self, phase: Phase, name: str) -> None:
         """Train one basic module on its own. While its behaviour's releaser is absent the module
-        is judged (bit 0, stand still) but the mouse wanders (see ``WANDER_STRAIGHT``), else an
+        is judged on its upward bit (0) only, and the mouse wanders (see ``WANDER_STRAIGHT``), else an
         Escape module would learn to sit in its lair for good."""
         arch, behaviour = self.architecture, self.architecture.behaviour(name)
         world = self._fresh_world()

@@ -116,3 +116,16 @@ def test_monolithic_holistic_run_learns_chase_escape_well_above_chance():
                         lcs_params={"effector_fraction": 1.0}, random_state=0)
     session = Session(ChaseEscapeWorld, ChaseEscapeTrainer(judge="intention"), arch, seed=0).train(holistic(arch, 2000))
     assert np.mean(session.curve[-500:]) > 0.7  # a random mouse scores about 0.3
+
+
+@pytest.mark.parametrize("command, bit", [(0b0101, 0), (0b1111, 0), (0b0101, 1), (0b1111, 1)])
+def test_basic_module_without_its_releaser_is_judged_on_its_upward_bit_only(command, bit):
+    arch = switch_architecture()
+    session = Session(ChaseEscapeWorld, ChaseEscapeTrainer(judge="intention"), arch, seed=0)
+    session.world.reset(seed=0, options={"pose": (100.0, 100.0, 0.0), "predator": False})
+    move = session.world.execute(command)
+    r = session.own_reinforcement("escape", command << 1 | bit, move)  # RP-Escape judges moves only while the predator is heard
+    assert (r > 0) == (bit == 0)
+    session.world.reset(seed=0, options={"pose": (100.0, 100.0, np.pi), "predator": True})
+    move = session.world.execute(command)  # lair far behind: neither standing still nor running ahead nears it
+    assert session.own_reinforcement("escape", command << 1 | bit, move) < 0
