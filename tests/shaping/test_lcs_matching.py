@@ -17,7 +17,7 @@ def matches(condition: str, message: str) -> bool:
 
 @st.composite
 def populations(draw):
-    k = draw(st.integers(3, 14))  # up to 10 bits matching uses the tabulated path, above the direct one
+    k = draw(st.integers(3, 14))
     n = draw(st.integers(2, 12))
     ternary = st.text("01#", min_size=k, max_size=k)
     binary = st.text("01", min_size=k, max_size=k)
@@ -96,3 +96,21 @@ def test_effector_messages_are_matched_next_cycle_only_when_asked(feedback):
     lcs.act(0b000100)
     assert lcs.message_list_.messages == ([0b000100, 0b101111] if feedback else [0b000100])
     assert len(lcs.match_set_) == (6 if feedback else 3)
+
+
+def test_cached_matches_follow_rewritten_classifiers():
+    """Covers and mutespec patch the cached per-message matches, the GA empties the cache: after a
+    learning run every message must still match as the naive reference says."""
+    from shaping.chase import ChaseTrainer, ChaseWorld
+
+    lcs = ClassifierSystem(n_classifiers=40, ga_n_replaced=4, energy_window=10, random_state=1).reset()
+    world, trainer = ChaseWorld(random_state=1), ChaseTrainer()
+    for _ in range(600):
+        lcs.step([world.sense(), world.sense() ^ 0b000100], lambda a: trainer.cycle(world, a))
+    assert lcs.n_mutespec_ > 0 and lcs.n_covered_ > 0 and lcs.ga_cycles_
+    rules = [r[:3] for r in lcs.classifiers()]
+    for value in range(64):
+        m = format(value, "06b")
+        match_set = lcs.match(MessageList([value], EMPTY, [], 0))
+        expected = {i for i, (c1, c2, _) in enumerate(rules) if matches(c1, m) and matches(c2, m)}
+        assert set(match_set.classifiers.tolist()) == expected
