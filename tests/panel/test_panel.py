@@ -15,6 +15,7 @@ import socket
 import subprocess
 import sys
 import time
+import urllib.request
 from pathlib import Path
 
 import pytest
@@ -49,8 +50,8 @@ class PanelProcess:
         while time.monotonic() < deadline:
             if self.proc.poll() is not None:
                 raise RuntimeError(f"the panel exited with {self.proc.returncode}: {Path(self.log.name).read_text()}")
-            try:
-                socket.create_connection(("127.0.0.1", self.port), timeout=0.5).close()
+            try:  # an HTTP request, as a bare connection makes viser log a failed handshake
+                urllib.request.urlopen(self.url, timeout=1).close()
                 return
             except OSError:
                 time.sleep(0.2)
@@ -122,9 +123,9 @@ def test_train_test_save_and_refuse_a_bad_library(browser, toy_panel, tmp_path):
     other.close()
 
     # Test from start pose 1: the automaton leaves start for left, then walks once the ball is right of centre.
-    _press(page, "Reset to start pose (R)")
+    page.keyboard.press("R")  # the hotkeys of "Reset to start pose" and of the train/test switch
     _wait_active(page, "start", "training")
-    page.get_by_role("button", name="test", exact=True).click()
+    page.keyboard.press("T")
     _wait_active(page, "forwardR", "testing")
     page.get_by_text("latest states: start → left → forwardR").wait_for()
 

@@ -13,6 +13,7 @@ from hfa.demo import ball_servo_automaton
 from hfa.errors import LibraryError
 from hfa.learners.examples import ExampleSet
 from hfa.library import Library
+from hfa.toy import ToyWorld
 from teleop.errors import SessionError
 from teleop.panel import exposure_warning
 from teleop.panel_diagram import diagram_svg
@@ -55,7 +56,7 @@ def test_draw_box_scales_native_pixels_and_stays_inside_the_image():
 def _ops(path: Path) -> LibraryOps:
     controls = SimpleNamespace(library_md=SimpleNamespace(content=""), entries=SimpleNamespace(options=[]),
                                behaviour=SimpleNamespace(options=[]))
-    return LibraryOps(path, controls)
+    return LibraryOps(path, controls, ToyWorld())
 
 
 def test_upload_merges_a_valid_library_and_refuses_a_bad_one_unchanged(tmp_path):
