@@ -15,8 +15,9 @@ A description is a dict::
 ``inputs`` lists the messages a basic module gets each cycle, each a list of sensor fields. One
 message is the monolithic architecture (Fig. 3.1a); several give the monolithic architecture with
 distributed input (Fig. 3.1b), each message tagged with a source number after the 2 tag bits so
-the sensor it comes from can be identified (L174). Optional keys: ``behaviour`` (the trainer's
-behaviour a basic module implements; default its name), ``n_classifiers`` and ``frozen``.
+the sensor it comes from can be identified (L174); a source that senses nothing sends no message.
+Optional keys: ``behaviour`` (the trainer's behaviour a basic module implements; default its
+name), ``n_classifiers`` and ``frozen``.
 A switch picks child ``code % len(selects)``; with 3 children and 2 bits, code 3 picks the first.
 """
 
@@ -253,17 +254,22 @@ class Architecture:
     # ------------------------------------------------------------------ one cycle
 
     def messages(self, name: str, sensors: Mapping[str, int]) -> list[int]:
-        """The tagged environment messages of basic module ``name`` for these sensor values."""
+        """The tagged environment messages of basic module ``name`` for these sensor values.
+
+        With distributed input a source whose fields are all 0 (nothing seen) posts no message,
+        so there are "up to" one message per source each cycle (L398); one is kept if all are 0.
+        """
         spec = self.specs[name]
         k = self.modules[name].message_length
         source_bits, _ = self._input_layout(spec)
-        out = []
+        out, silent = [], []
         for source, group in enumerate(spec["inputs"]):
             payload, width = source if source_bits else 0, source_bits
             for field in group:
                 payload, width = (payload << self.sensors[field]) | int(sensors[field]), width + self.sensors[field]
-            out.append(encode_message(ENVIRONMENT_TAG, payload, payload_length=width, message_length=k, tag_length=TAG_BITS))
-        return out
+            message = encode_message(ENVIRONMENT_TAG, payload, payload_length=width, message_length=k, tag_length=TAG_BITS)
+            (out if any(sensors[f] for f in group) else silent).append(message)
+        return out or silent[:1]
 
     def split(self, name: str, action: int | None) -> tuple[int | None, int]:
         """(command or selection, upward bits) of a module's action; None acts as upward bits 0."""

@@ -31,8 +31,12 @@ def test_monolithic_message_is_tag_then_fields_in_order():
 def test_distributed_input_tags_each_message_with_its_source():
     arch = build(distributed_input([["light_eyes"], ["food_eyes"], ["predator_eyes"]]), sensors=CFE)
     assert arch.modules["global"].message_length == 8  # 2 tag + 2 source + 4 bits: 24-bit classifiers, vs 42 monolithic
-    messages = arch.messages("global", {"light_eyes": 0b1000, "food_eyes": 0, "predator_eyes": 0b0001})
-    assert messages == [0b00_00_1000, 0b00_01_0000, 0b00_10_0001]
+    messages = arch.messages("global", {"light_eyes": 0b1000, "food_eyes": 0b0100, "predator_eyes": 0b0001})
+    assert messages == [0b00_00_1000, 0b00_01_0100, 0b00_10_0001]
+    # "up to 3" messages a cycle (L398): a source that senses nothing posts none, unless none senses anything
+    assert arch.messages("global", {"light_eyes": 0b1000, "food_eyes": 0, "predator_eyes": 0b0001}) == [0b00_00_1000, 0b00_10_0001]
+    assert arch.messages("global", dict.fromkeys(CFE, 0)) == [0b00_00_0000]
+    assert build(monolithic(list(CFE)), sensors=CFE).messages("global", dict.fromkeys(CFE, 0)) == [0]
     assert build(monolithic(list(CFE)), sensors=CFE).modules["global"].message_length == 14
 
 
