@@ -127,7 +127,7 @@ class StopWhenBigDemonstrator:
     """
 
     def __init__(self, *, stop_size_px: float, approach: str = "approach", stop: str = "stop",
-                 servo: ForwardLRDemonstrator | None = None, hysteresis: float = 0.7, reaction_s: float = HUMAN_REACTION_S) -> None:
+                 servo: ForwardLRDemonstrator | None = None, hysteresis: float = 0.85, reaction_s: float = HUMAN_REACTION_S) -> None:
         _check_delay(reaction_s)
         if isinstance(stop_size_px, bool) or not isinstance(stop_size_px, (int, float)) or not 0 < stop_size_px < math.inf:
             raise ValueError(f"stop_size_px must be a positive number, got {stop_size_px!r}")
