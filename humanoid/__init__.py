@@ -1,20 +1,29 @@
 """The simulated KHR-3HV humanoid: URDF from one parameter file, servos, IMU, kinematics and gait."""
 
-from humanoid.errors import DependencyNotInstalled, Error
-from humanoid.gait import Gait, GaitParams
-from humanoid.imu import Imu
-from humanoid.kinematics import Kinematics
-from humanoid.params import KHR3HV, BodyParams
-from humanoid.robot import Robot
-from humanoid.servo import Lesion, SerialLink, ServoBank
-from humanoid.urdf import joint_names, urdf_path, write_urdf
-from humanoid.field import START_POSES, Field, build_field, start_pose
-from humanoid.vision import Sighting, StereoVision
-from humanoid.world import HumanoidWorld
+import importlib
 
 import gymnasium as _gymnasium
 
+from humanoid.errors import DependencyNotInstalled, Error
+
 _gymnasium.register(id="humanoid/BallServo-v0", entry_point="humanoid.env:BallServoEnv")
+
+# The simulator (pybullet, pinocchio) loads on first use, so ``hfa`` and its other commands start
+# without it: each public name maps to the module that defines it.
+_LAZY = {
+    "Gait": "gait", "GaitParams": "gait", "Imu": "imu", "Kinematics": "kinematics", "KHR3HV": "params",
+    "BodyParams": "params", "Robot": "robot", "Lesion": "servo", "SerialLink": "servo", "ServoBank": "servo",
+    "joint_names": "urdf", "urdf_path": "urdf", "write_urdf": "urdf", "START_POSES": "field", "Field": "field",
+    "build_field": "field", "start_pose": "field", "Sighting": "vision", "StereoVision": "vision",
+    "HumanoidWorld": "world",
+}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        return getattr(importlib.import_module(f"humanoid.{_LAZY[name]}"), name)
+    raise AttributeError(f"module 'humanoid' has no attribute {name!r}")
+
 
 __all__ = [
     "BodyParams",

@@ -12,7 +12,6 @@ import math
 from typing import Any, Mapping, Sequence
 
 import numpy as np
-from sklearn.tree import DecisionTreeClassifier
 
 from hfa.errors import NotFitted
 
@@ -53,6 +52,8 @@ class TransitionTree:
 
     def fit(self, X: Sequence[Sequence[float]], y: Sequence[str]) -> "TransitionTree":
         """Fit on encoded rows ``X`` and labels ``y``; returns self."""
+        from sklearn.tree import DecisionTreeClassifier  # only fitting needs scikit-learn; loading is fast
+
         check_params(self.get_params())
         if len(X) != len(y) or len(y) == 0:
             raise ValueError(f"need as many rows as labels and at least one, got {len(X)} rows and {len(y)} labels")
