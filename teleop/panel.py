@@ -54,6 +54,7 @@ class Panel:
         self._shown_svg = None
         library_ops = LibraryOps(library, self.controls, world)
         self.commands = Commands(self.controls, library_ops, world, world_spec, journal=journal, seed=seed)
+        self._follow_world()
 
     def enqueue(self, op: str, **args) -> None:
         """What every callback does: hand a command to the control loop."""
@@ -66,11 +67,7 @@ class Panel:
         while not stop.is_set():
             while not self.queue.empty():
                 cmd.do(*self.queue.get())
-                if cmd.world_changed:
-                    cmd.world_changed = False
-                    self.trail.clear()
-                    self.scene.rebuild()
-                    self.follow.reset()
+                self._follow_world()
                 self._track()
             now = time.monotonic()
             if cmd.session is not None and not cmd.paused and now >= due:
@@ -82,6 +79,14 @@ class Panel:
                 self._show()
                 shown = now
             stop.wait(max(0.0, min(due, shown + FRAME_S) - time.monotonic()))
+
+    def _follow_world(self) -> None:
+        """After a command reset or rebuilt the world: redraw it, start the trail afresh."""
+        if self.commands.world_changed:
+            self.commands.world_changed = False
+            self.trail.clear()
+            self.scene.rebuild()
+            self.follow.reset()
 
     def _track(self) -> None:
         session = self.commands.session

@@ -175,11 +175,13 @@ def test_humanoid_panel_shows_both_cameras(browser, tmp_path):
     try:
         page = _open(browser, panel)
         page.set_viewport_size({"width": 1400, "height": 1000})
-        page.get_by_text(re.compile(r"left camera \(master, used\): sees the ball")).wait_for()
         page.get_by_text(re.compile(r"right camera \(slave\)")).wait_for()
-        page.keyboard.press("3")  # the hotkey of forwardL, the third state
-        _wait_active(page, "forwardL", "training")
-        page.wait_for_timeout(1500)  # let it walk a little for the picture
+        page.get_by_text(re.compile(r"left camera \(master, used\): sees the ball")).wait_for()
+        page.keyboard.press("P")  # pause, so that the picture shows the ball in view, boxed
+        page.get_by_text(re.compile(r"examples · paused")).wait_for()
+        page.keyboard.press("3")  # the hotkey of forwardL, the third state: directed while paused
+        page.get_by_text("latest states: start → forwardL").wait_for()
+        page.get_by_text(re.compile(r"left camera \(master, used\): sees the ball")).wait_for()
         out = ROOT / "docs" / "img" / "panel.png"
         out.parent.mkdir(parents=True, exist_ok=True)
         page.screenshot(path=str(out))
