@@ -14,13 +14,17 @@ from hfa.toy import ToyWorld
 
 
 def _median_s(fn, repeats: int, inner: int) -> float:
-    """Median over ``repeats`` of the mean time of ``inner`` calls, in seconds."""
+    """Median over ``repeats`` of the mean CPU time of ``inner`` calls, in seconds.
+
+    CPU time of this process, not wall time, so that other jobs on a shared machine do not
+    inflate the figures (the baseline is measured the same way).
+    """
     samples = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         for _ in range(inner):
             fn()
-        samples.append((time.perf_counter() - t0) / inner)
+        samples.append((time.process_time() - t0) / inner)
     return statistics.median(samples)
 
 

@@ -16,7 +16,7 @@ from typing import Any, Iterable, Mapping, Sequence
 from hfa.behaviors.atomic import Idle
 from hfa.behaviors.base import Behavior
 from hfa.errors import Error, FeatureError, RecursionRefused, UnboundParameter
-from hfa.features import DONE, FAILED, Feature, check_vector
+from hfa.features import DONE, FAILED, Feature
 from hfa.learners.encoding import Encoder
 from hfa.learners.examples import ExampleSet
 from hfa.learners.transition import TransitionLearner
@@ -103,6 +103,7 @@ class Automaton(Behavior):
         if len(set(keys)) != len(keys) or set(keys) & set(FLAGS):
             raise ValueError(f"automaton {name!r}: feature keys must be unique and not 'done'/'failed', got {keys}")
         self.feature_uses = tuple(uses) + (FeatureUse(DONE), FeatureUse(FAILED))
+        self._features = tuple(Feature(u.key, u.feature.kind, u.feature.values, u.feature.period) for u in self.feature_uses)
         self.encoder = Encoder([(u.key, u.feature) for u in self.feature_uses])
         self.learner = learner if learner is not None else TransitionLearner()
         self.examples = ExampleSet()
@@ -137,7 +138,7 @@ class Automaton(Behavior):
     @property
     def features(self) -> tuple[Feature, ...]:
         """Declarations of the feature vector this automaton reads, in key order."""
-        return tuple(Feature(u.key, u.feature.kind, u.feature.values, u.feature.period) for u in self.feature_uses)
+        return self._features
 
     def children(self) -> Iterable[Behavior]:
         """The behaviours of the states."""
@@ -188,7 +189,8 @@ class Automaton(Behavior):
                 vector[u.key] = obs[u.feature.name] if u.feature.name in obs else _missing(u.key, obs)
         child = self.states[self.current].behavior
         vector["done"], vector["failed"] = child.done, child.failed
-        return check_vector(self.features, vector)
+        # The keys are the declared ones by construction: only the values need checking.
+        return {f.name: f.check(vector[f.name]) for f in self._features}
 
     def on_start(self, world) -> None:
         uses = [(f"state {n!r}", s.behavior.parameters, s.bindings) for n, s in self.states.items()]
