@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import json
+import socket
+import threading
+import time
 from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
+import viser
 
 from hfa.demo import ball_servo_automaton
 from hfa.errors import LibraryError
@@ -15,7 +19,7 @@ from hfa.learners.examples import ExampleSet
 from hfa.library import Library
 from hfa.toy import ToyWorld
 from teleop.errors import SessionError
-from teleop.panel import exposure_warning
+from teleop.panel import Panel, exposure_warning
 from teleop.panel_diagram import diagram_svg
 from teleop.panel_library import LibraryOps, parse_states
 from teleop.panel_views import draw_box
@@ -83,3 +87,49 @@ def test_panel_warns_when_listening_beyond_loopback():
     assert "no authentication" in exposure_warning("0.0.0.0", 8080)
     assert "192.168.1.5:9000" in exposure_warning("192.168.1.5", 9000)
     assert exposure_warning("127.0.0.1", 8080) is None and exposure_warning("localhost", 8080) is None
+
+
+def _run_until(panel, done, timeout_s: float = 30.0) -> None:
+    """Run the panel's control loop in this thread until ``done()`` holds (or time runs out)."""
+    stop = threading.Event()
+
+    def watch() -> None:
+        deadline = time.monotonic() + timeout_s
+        while not done() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        stop.set()
+
+    watcher = threading.Thread(target=watch)
+    watcher.start()
+    panel.run(stop)
+    watcher.join()
+    assert done(), "the panel did not get there in time"
+
+
+def test_panel_loop_saves_loads_to_test_blames_and_deletes_through_the_queue(tmp_path):
+    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    try:
+        panel = Panel(server, ToyWorld(), {"kind": "toy", "params": {}}, library=tmp_path / "lib.json", journal=tmp_path / "j.jsonl")
+        cmd = panel.commands
+        panel.enqueue("direct", state="left")
+        panel.enqueue("direct", state="nonsense")
+        _run_until(panel, lambda: "direct refused" in cmd.message)
+        assert cmd.session.state == "left" and len(cmd.session.automaton.examples) == 2
+        panel.enqueue("save")
+        _run_until(panel, lambda: "saved" in cmd.message)
+        panel.enqueue("load", name="ball_servo", purpose="test")
+        _run_until(panel, lambda: cmd.session.mode == "testing" and cmd.session.snapshot()["last_transition"] is not None)
+        assert (tmp_path / "j.1.jsonl").exists() and (tmp_path / "j.jsonl").exists()  # the first journal is kept aside
+        panel.enqueue("wrong")
+        _run_until(panel, lambda: cmd.paused)
+        assert panel.controls.blame_md.visible and "Wrong: start → left" in panel.controls.blame_md.content
+        panel.enqueue("delete", name="ball_servo")
+        _run_until(panel, lambda: Library(tmp_path / "lib.json").names() == [])
+    finally:
+        server.stop()
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
