@@ -13,15 +13,12 @@ import math
 
 import numpy as np
 
+from humanoid.quat import from_pybullet
+
 ROBOT_RGB = (170, 170, 185)
 GROUND_RGB = (46, 128, 46)
 BALL_RGB = (255, 115, 0)
 PILLAR_RGB = (56, 158, 66)
-
-
-def _wxyz(quat_xyzw) -> tuple[float, float, float, float]:
-    x, y, z, w = quat_xyzw
-    return (w, x, y, z)
 
 
 def _rgb(rgba) -> tuple[int, int, int]:
@@ -57,7 +54,7 @@ class PybulletScene:
                     self._pose(p, body, link, frames[link])
                     if moving:
                         self._moving.append((body, link, frames[link]))
-                self._add_shape(f"{self.root}/b{body}/l{link}/s{n}", p, geom, dims, pos, _wxyz(orn), _rgb(rgba))
+                self._add_shape(f"{self.root}/b{body}/l{link}/s{n}", p, geom, dims, pos, from_pybullet(orn), _rgb(rgba))
 
     def _add_shape(self, name, p, geom, dims, pos, wxyz, rgb) -> None:
         scene = self.server.scene
@@ -77,7 +74,7 @@ class PybulletScene:
         else:
             state = p.getLinkState(body, link, computeForwardKinematics=True, physicsClientId=c)
             pos, orn = state[4], state[5]
-        frame.position, frame.wxyz = pos, _wxyz(orn)
+        frame.position, frame.wxyz = pos, from_pybullet(orn)
 
     def update(self) -> None:
         """Move every moving link to its simulated pose, in one batch."""
