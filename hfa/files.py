@@ -1,7 +1,8 @@
-"""Writing user files so that nothing is ever half-written."""
+"""Reading user files strictly and writing them so that nothing is ever half-written."""
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 from pathlib import Path
@@ -31,3 +32,24 @@ def write_atomic(path: str | os.PathLike, data: str | bytes) -> Path:
     finally:
         os.close(dir_fd)
     return path
+
+
+def _refuse_constant(name: str):
+    raise ValueError(f"{name} is not a number JSON allows")
+
+
+def _no_duplicates(pairs):
+    out = {}
+    for key, value in pairs:
+        if key in out:
+            raise ValueError(f"duplicate key {key!r}")
+        out[key] = value
+    return out
+
+
+def loads_strict(text: str):
+    """Parse JSON refusing what Python's parser lets through: duplicate keys, NaN and Infinity.
+
+    Raises ValueError (json.JSONDecodeError for malformed text) with the reason.
+    """
+    return json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_refuse_constant)

@@ -23,7 +23,7 @@ from hfa.behaviors.atomic import ATOMIC, make_atomic
 from hfa.behaviors.base import Behavior
 from hfa.errors import Error, LibraryError
 from hfa.features import Feature, check_vector
-from hfa.files import write_atomic
+from hfa.files import loads_strict, write_atomic
 from hfa.learners.examples import ExampleSet
 from hfa.learners.transition import SHARED, TransitionLearner
 from hfa.learners.tree import TransitionTree
@@ -33,19 +33,6 @@ MAX_AUTOMATA = 10_000
 MAX_EXAMPLES = 1_000_000
 
 
-def _refuse_constant(name: str):
-    raise ValueError(f"{name} is not a number JSON allows")
-
-
-def _no_duplicates(pairs):
-    out = {}
-    for key, value in pairs:
-        if key in out:
-            raise ValueError(f"duplicate key {key!r}")
-        out[key] = value
-    return out
-
-
 def parse(text: str, source: str = "<library>") -> dict[str, dict]:
     """Validate a library document and return its automaton entries by name.
 
@@ -53,7 +40,7 @@ def parse(text: str, source: str = "<library>") -> dict[str, dict]:
     Raises :class:`LibraryError` naming ``source``, the place in the document and the reason.
     """
     try:
-        doc = json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_refuse_constant)
+        doc = loads_strict(text)
     except (ValueError, RecursionError) as exc:
         raise LibraryError(f"{source}: not a valid JSON document: {exc}") from None
     if not isinstance(doc, dict):

@@ -15,10 +15,10 @@ from typing import Any, Mapping
 from hfa.automaton import FLAGS, START
 from hfa.behaviors.atomic import ATOMIC
 from hfa.errors import Error
+from hfa.files import loads_strict as loads
 from hfa.features import Feature
 from hfa.learners.examples import Example
 from hfa.learners.transition import TransitionLearner
-from hfa.library import _no_duplicates, _refuse_constant  # the library's strict JSON rules, shared
 from teleop.worlds import check_spec, check_start
 
 OPS = ("reset", "direct", "test", "train", "undo", "forget", "save")
@@ -36,11 +36,6 @@ _FIELDS = {
 _OPTIONAL = {"direct": {"examples"}, "undo": {"removed"}}
 BEGIN_FIELDS = ("name", "states", "features", "learner", "examples", "uses", "seed", "start", "world")
 MAX_EVENTS = 1_000_000
-
-
-def loads(text: str) -> Any:
-    """Parse JSON as the library does: duplicate keys and NaN/Infinity are errors (ValueError)."""
-    return json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_refuse_constant)
 
 
 def jsonable(value: Any) -> Any:
