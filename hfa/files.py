@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import tempfile
@@ -32,6 +33,18 @@ def write_atomic(path: str | os.PathLike, data: str | bytes) -> Path:
     finally:
         os.close(dir_fd)
     return path
+
+
+def save_figure(fig, path: str | os.PathLike, *, dpi: int = 100) -> Path:
+    """Save a matplotlib figure as a PNG, atomically, and close it; returns the path."""
+    import matplotlib.pyplot as plt
+
+    buffer = io.BytesIO()
+    try:
+        fig.savefig(buffer, format="png", dpi=dpi)
+    finally:
+        plt.close(fig)
+    return write_atomic(path, buffer.getvalue())
 
 
 def _refuse_constant(name: str):

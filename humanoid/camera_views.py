@@ -8,12 +8,11 @@ imported only when the command runs, so ``hfa`` itself starts without it.
 from __future__ import annotations
 
 import argparse
-import io
 import os
 import sys
 from pathlib import Path
 
-from hfa.files import write_atomic
+from hfa.files import save_figure
 
 VIEW_WIDTH_PX = 320
 
@@ -50,12 +49,7 @@ def write_views(world, out_path: str | os.PathLike, *, caption: str = "") -> Pat
     features = world.observe()
     fig.suptitle(caption + "features: " + ", ".join(f"{k}={v:.0f}" if isinstance(v, float) else f"{k}={v}" for k, v in features.items()), fontsize=10)
     fig.tight_layout()
-    buffer = io.BytesIO()
-    try:
-        fig.savefig(buffer, format="png", dpi=100)
-    finally:
-        plt.close(fig)
-    return write_atomic(out_path, buffer.getvalue())
+    return save_figure(fig, out_path)
 
 
 def _run(args: argparse.Namespace) -> int:

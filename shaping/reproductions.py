@@ -12,19 +12,17 @@ from __future__ import annotations
 import csv
 import io
 import json
-import math
-import os
 import statistics
 import sys
-import tempfile
 import time
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
+from hfa.files import save_figure, write_atomic
 from hfa.runner import run_trials
-from shaping.architectures import Architecture, distributed_input, monolithic, three_level_switch, two_level_switch
+from shaping.architectures import Architecture, distributed_input, monolithic, two_level_switch
 from shaping.policies import SteadyStateMonitor, holistic, modular
 from shaping.sessions import Session
 from shaping.trainers import ChaseEscapeTrainer, ChaseFeedEscapeTrainer, ChaseTrainer, SearchTrainer
@@ -43,17 +41,6 @@ CURVE_WINDOW = 250
 
 # ---------------------------------------------------------------------- output
 
-def _write(path: Path, text: str) -> None:
-    """Write atomically: temporary file, fsync, rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-
-
 def _fmt(value: Any) -> str:
     if value is None:
         return "–"
@@ -70,8 +57,8 @@ def write_table(out_dir: Path, name: str, headers: Sequence[str], rows: Sequence
     writer = csv.writer(buf)
     writer.writerow(headers)
     writer.writerows([[("" if v is None else v) for v in row] for row in rows])
-    _write(out_dir / f"{name}.md", "\n".join(md) + ("\n\n" + notes if notes else "") + "\n")
-    _write(out_dir / f"{name}.csv", buf.getvalue())
+    write_atomic(out_dir / f"{name}.md", "\n".join(md) + ("\n\n" + notes if notes else "") + "\n")
+    write_atomic(out_dir / f"{name}.csv", buf.getvalue())
     return {"markdown": str(out_dir / f"{name}.md"), "csv": str(out_dir / f"{name}.csv")}
 
 
@@ -94,13 +81,7 @@ def plot_curves(path: Path, curves: Mapping[str, Sequence[float]], *, window: in
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".png")
-    os.close(fd)
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    os.replace(tmp, path)
-    return str(path)
+    return str(save_figure(fig, path))
 
 
 def windowed(correct: Sequence[bool], window: int) -> list[float]:
@@ -458,7 +439,7 @@ EXPERIMENTS: dict[str, Callable[..., dict[str, Any]]] = {
 
 def save_results(out_dir: Path, figures: Mapping[str, Any]) -> str:
     path = out_dir / f"{figures['experiment']}.json"
-    _write(path, json.dumps(figures, indent=2, default=float) + "\n")
+    write_atomic(path, json.dumps(figures, indent=2, default=float) + "\n")
     return str(path)
 
 

@@ -18,11 +18,11 @@ import os
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
-from hfa.library import write_atomic
+from hfa.files import loads_strict, write_atomic
 from hfa.world import World
 from teleop import worlds
 from teleop.errors import DemoError, Error
-from teleop.events import BEGIN_FIELDS, check_begin, check_event, examples_digest, loads, state_names
+from teleop.events import BEGIN_FIELDS, check_begin, check_event, examples_digest, state_names
 from teleop.session import Session
 
 FORMAT = "hfa-demo"
@@ -73,7 +73,7 @@ def load(path: str | os.PathLike) -> dict[str, Any]:
     except (OSError, UnicodeDecodeError) as exc:
         raise DemoError(f"{path}: cannot be read: {exc}") from None
     try:
-        doc = loads(text)
+        doc = loads_strict(text)
     except (ValueError, RecursionError) as exc:
         raise DemoError(f"{path}: not a valid JSON document: {exc}") from None
     return check(doc, str(path))

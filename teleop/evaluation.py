@@ -20,7 +20,8 @@ from typing import Any, Mapping, Sequence
 from hfa.automaton import Automaton
 from hfa.behaviors.atomic import Stop
 from hfa.behaviors.base import Behavior
-from hfa.library import Library, write_atomic
+from hfa.files import save_figure, write_atomic
+from hfa.library import Library
 from hfa.runner import run_trials
 from teleop import worlds
 
@@ -155,7 +156,4 @@ def plot(figures: Mapping[str, Any], path: str | Path) -> None:
     axes[0][0].set_ylabel("runs")
     fig.suptitle(f"{figures['name']} ({figures['world']['kind']} world)", fontsize=10)
     fig.tight_layout()
-    tmp = Path(path).with_name(f".{Path(path).name}.tmp.png")
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    tmp.replace(path)
+    save_figure(fig, path)

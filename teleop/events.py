@@ -15,7 +15,6 @@ from typing import Any, Mapping
 from hfa.automaton import FLAGS, START
 from hfa.behaviors.atomic import ATOMIC
 from hfa.errors import Error
-from hfa.files import loads_strict as loads
 from hfa.features import Feature
 from hfa.learners.examples import Example
 from hfa.learners.transition import TransitionLearner

@@ -17,9 +17,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from hfa.files import loads_strict
 from hfa.world import World
 from teleop.errors import Error, JournalError
-from teleop.events import check_begin, check_event, loads, state_names
+from teleop.events import check_begin, check_event, state_names
 from teleop.session import Session
 
 FORMAT = "hfa-teleop-journal"
@@ -98,7 +99,7 @@ def read(path: str | os.PathLike) -> JournalContents:
         try:
             if last:
                 raise ValueError("no newline at the end")
-            record = loads(raw.decode("utf-8"))
+            record = loads_strict(raw.decode("utf-8"))
             if not isinstance(record, dict):
                 raise ValueError("a line must hold one JSON object")
         except (ValueError, UnicodeDecodeError) as exc:
