@@ -12,6 +12,7 @@ and the next start offers to resume.
 from __future__ import annotations
 
 import argparse
+import os
 import queue
 import signal
 import sys
@@ -157,6 +158,19 @@ def main(*, host: str = "127.0.0.1", port: int = 8080, library: str = "hfa-libra
     return 0
 
 
+def _serve(args: argparse.Namespace) -> int:
+    """``hfa panel``: serve, then leave at once.
+
+    viser's callback threads are joined at interpreter exit, and one caught waiting on the stopped
+    server's event loop would hold the process forever; everything acknowledged is already in the
+    fsynced journal, so the process exits without that join.
+    """
+    code = main(host=args.host, port=args.port, library=args.library, journal=args.journal, world=args.world, seed=args.seed)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
 def add_parser(subparsers) -> None:
     """Register ``hfa panel``."""
     p = subparsers.add_parser("panel", help="train automata in a browser (a viser web panel over a teleop session)")
@@ -166,7 +180,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--journal", help="the session journal (default: LIBRARY's name + .journal.jsonl)")
     p.add_argument("--world", choices=["humanoid", "toy"], default="humanoid", help="the simulated world")
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode")
-    p.set_defaults(func=lambda a: main(host=a.host, port=a.port, library=a.library, journal=a.journal, world=a.world, seed=a.seed))
+    p.set_defaults(func=_serve)
 
 
 if __name__ == "__main__":
