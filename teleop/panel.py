@@ -12,7 +12,6 @@ and the next start offers to resume.
 from __future__ import annotations
 
 import argparse
-import os
 import queue
 import signal
 import sys
@@ -125,6 +124,10 @@ class Panel:
         return f"ball {truth['final_distance_m']:.2f} m away (ground truth){flags}"
 
 
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
 def exposure_warning(host: str, port: int) -> str | None:
     """The warning for listening beyond loopback: the panel has no authentication."""
     if host in LOOPBACK:
@@ -148,7 +151,9 @@ def main(*, host: str = "127.0.0.1", port: int = 8080, library: str = "hfa-libra
     server = viser.ViserServer(host=host, port=port)
     server.scene.set_up_direction("+z")
     stop = threading.Event()
-    signal.signal(signal.SIGTERM, lambda *_: stop.set())
+    # SIGTERM ends the panel like Ctrl-C. The handler must not set ``stop``: it runs on the main
+    # thread, which may be inside ``stop.wait()`` holding the event's lock (a deadlock).
+    signal.signal(signal.SIGTERM, _interrupt)
     try:
         Panel(server, sim, spec, library=library_path, journal=journal_path, seed=seed).run(stop)
     except KeyboardInterrupt:
@@ -156,19 +161,6 @@ def main(*, host: str = "127.0.0.1", port: int = 8080, library: str = "hfa-libra
     finally:
         server.stop()
     return 0
-
-
-def _serve(args: argparse.Namespace) -> int:
-    """``hfa panel``: serve, then leave at once.
-
-    viser's callback threads are joined at interpreter exit, and one caught waiting on the stopped
-    server's event loop would hold the process forever; everything acknowledged is already in the
-    fsynced journal, so the process exits without that join.
-    """
-    code = main(host=args.host, port=args.port, library=args.library, journal=args.journal, world=args.world, seed=args.seed)
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(code)
 
 
 def add_parser(subparsers) -> None:
@@ -180,7 +172,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--journal", help="the session journal (default: LIBRARY's name + .journal.jsonl)")
     p.add_argument("--world", choices=["humanoid", "toy"], default="humanoid", help="the simulated world")
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode")
-    p.set_defaults(func=_serve)
+    p.set_defaults(func=lambda a: main(host=a.host, port=a.port, library=a.library, journal=a.journal, world=a.world, seed=a.seed))
 
 
 if __name__ == "__main__":
