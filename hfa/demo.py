@@ -81,11 +81,16 @@ def _trial(seed: int, *, automaton: Automaton, start: str, time_limit_s: float) 
     return run_episode(automaton, world, time_limit_s=time_limit_s)
 
 
-def compare(n_starts: int, *, seed: int = 0, start: str = "side", time_limit_s: float = 120.0, progress: bool = True) -> dict[str, Any]:
-    """Success rate and median time of the stateful automaton and of the stateless policy."""
+def compare(n_starts: int, *, seed: int = 0, start: str = "side", time_limit_s: float = 120.0, progress: bool = True,
+            automaton: Automaton | None = None) -> dict[str, Any]:
+    """Success rate and median time of the stateful automaton and of the stateless policy.
+
+    ``automaton`` is the stateful one if already trained (by :func:`train`); the stateless policy
+    is always learned here from the same demonstration.
+    """
     out: dict[str, Any] = {"n_starts": n_starts, "seed": seed, "start": start}
     for label, stateless in (("hfa", False), ("stateless", True)):
-        auto = train(stateless=stateless)
+        auto = automaton if automaton is not None and not stateless else train(stateless=stateless)
         trials = run_trials(_trial, n_starts, seed=seed, n_jobs=1, progress=progress, description=label,
                             automaton=auto, start=start, time_limit_s=time_limit_s)
         times = [t["time_s"] for t in trials if t["reached"]]
@@ -96,7 +101,7 @@ def compare(n_starts: int, *, seed: int = 0, start: str = "side", time_limit_s: 
 
 def _main(args: argparse.Namespace) -> int:
     auto = train()
-    figures = compare(args.starts, seed=args.seed, progress=not args.json)
+    figures = compare(args.starts, seed=args.seed, progress=not args.json, automaton=auto)
     figures["n_examples"] = len(auto.examples)
     if args.library:
         from hfa.library import Library

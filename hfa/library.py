@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import fcntl
 import json
-import math
 import os
 from contextlib import contextmanager
 from pathlib import Path
@@ -83,15 +82,6 @@ def _check_no_cycles(entries: Mapping[str, Any], source: str) -> None:
 
     for name in entries:
         visit(name, [])
-
-
-def _number(value: Any, where: str, *, low: float, high: float, integer: bool = False, none_ok: bool = False):
-    if value is None and none_ok:
-        return None
-    ok = isinstance(value, int if integer else (int, float)) and not isinstance(value, bool)
-    if not ok or not math.isfinite(value) or not low <= value <= high:
-        raise ValueError(f"{where}: {value!r} is not a {'whole ' if integer else ''}number in [{low}, {high}]")
-    return value
 
 
 def _build(name: str, entries: Mapping[str, Any], source: str, built: dict[str, Automaton]) -> Automaton:
