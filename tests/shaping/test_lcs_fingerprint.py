@@ -1,0 +1,53 @@
+"""Fixed-seed runs reproduce, bit for bit, the results of the pure-Python/NumPy implementation.
+
+The digests were computed before the per-cycle work moved to compiled kernels (shaping/_kernels.py):
+any change of the random stream, of an operation's order or of a rounding shows up here. The
+experiments built on the classifier system rely on this.
+"""
+
+import hashlib
+
+import numpy as np
+import pytest
+
+from shaping import ClassifierSystem
+from shaping.chase import ChaseTrainer, ChaseWorld
+
+CONFIGS = {
+    "ics": ({}, "398cab98bb151c2f"),
+    "lcs0": ({"ga_trigger": "period", "mutespec_threshold": None, "inhibition_threshold": None}, "c5e8a9f54acdb8a6"),
+    "message_list_2": ({"message_list_length": 2}, "ee16d9ff204f7baa"),
+    "message_list_4": ({"message_list_length": 4}, "a80de17586cbdd65"),
+    "no_effector_messages": ({"match_effector_messages": False}, "497a5fbe49bdd783"),
+    "whole_reinforcement": ({"share_reinforcement": False}, "a53dccc915b82030"),
+    "specificity_bids": ({"bid_specificity_exponent": 1.5}, "902ae9f969f40993"),
+    "two_messages_lcs0": ({"ga_trigger": "period", "ga_period": 200, "mutespec_threshold": None,
+                           "inhibition_threshold": None, "message_list_length": 3, "bid_specificity_exponent": 0.5}, "72a54613b02ff58e"),
+}
+
+
+def fingerprint(params: dict, seed: int = 3, cycles: int = 2000) -> str:
+    """SHA-256 of a Chase run: final population and strengths, every executed command, GA cycles
+    and cover/mutespec counts. Every 5th cycle adds a random second environment message, every
+    97th is frozen, every 211th gets no reinforcement."""
+    lcs = ClassifierSystem(random_state=seed, **params).reset()
+    world, trainer, extra = ChaseWorld(random_state=seed + 100), ChaseTrainer(), np.random.default_rng(seed + 7)
+    commands = []
+    for t in range(cycles):
+        messages = world.sense()
+        if t % 5 == 0:
+            messages = [messages, int(extra.integers(0, 64))]
+        action, _ = lcs.step(messages, lambda c: None if t % 211 == 3 else trainer.cycle(world, c),
+                             learning=t % 97 != 5)
+        commands.append(-1 if action is None else action)
+    digest = hashlib.sha256()
+    for array in (lcs.strength_, lcs.care_, lcs.value_, lcs.action_, np.array(commands), np.array(lcs.ga_cycles_),
+                  np.array([lcs.n_covered_, lcs.n_mutespec_]), lcs.match_set_.classifiers):
+        digest.update(np.ascontiguousarray(array).tobytes())
+    return digest.hexdigest()[:16]
+
+
+@pytest.mark.parametrize("name", CONFIGS)
+def test_fixed_seed_runs_are_unchanged(name):
+    params, expected = CONFIGS[name]
+    assert fingerprint(params) == expected
