@@ -8,6 +8,7 @@ variation comes from the sensors and servos.
 
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass
 
@@ -84,6 +85,21 @@ class Field:
     def reached(self, x_m: float, y_m: float) -> bool:
         """True iff ``(x_m, y_m)`` is within :data:`SUCCESS_RADIUS_M` of the ball."""
         return self.ball_distance_m(x_m, y_m) <= SUCCESS_RADIUS_M
+
+    @contextlib.contextmanager
+    def ground_unrendered(self):
+        """Leave the ground out of the images rendered inside the block (the renderer skips a
+        transparent shape), for the ball detector.
+
+        The ground cannot hide anything above it and the colour thresholds never pick its green,
+        so the detector finds the same blobs; it fills half of every frame, three quarters of
+        TinyRenderer's time. Pictures for people are rendered outside the block.
+        """
+        p.changeVisualShape(self.ground_id, -1, rgbaColor=(*GROUND_RGBA[:3], 0.0), physicsClientId=self.client_id)
+        try:
+            yield
+        finally:
+            p.changeVisualShape(self.ground_id, -1, rgbaColor=GROUND_RGBA, physicsClientId=self.client_id)
 
 
 def build_field(client_id: int, *, ball_height_m: float = 0.36) -> Field:

@@ -11,6 +11,9 @@ torso rocks).
 
 from __future__ import annotations
 
+import math
+from typing import Sequence
+
 import numpy as np
 
 GRAVITY_M_S2 = 9.81
@@ -18,6 +21,9 @@ GRAVITY_M_S2 = 9.81
 
 class Imu:
     """Gyro and accelerometer readings from the torso's simulated motion.
+
+    It updates every physics step, so it works on plain floats: NumPy's per-call overhead on
+    3-vectors cost more than the arithmetic.
 
     Args:
         dt_s: time between updates.
@@ -43,37 +49,57 @@ class Imu:
 
     def reset(self, R_world_torso: np.ndarray | None = None) -> None:
         """Back to standing still; the attitude integration starts from ``R_world_torso`` (default upright)."""
-        self._attitude = np.eye(3) if R_world_torso is None else np.array(R_world_torso, float)
-        self.gyro_rad_s = np.zeros(3)
-        self.accel_m_s2 = np.array([0.0, 0.0, GRAVITY_M_S2])
-        self._accel_lowpass = self.accel_m_s2.copy()
-        self._last_velocity = None
+        attitude = np.eye(3) if R_world_torso is None else np.asarray(R_world_torso, float)
+        self._attitude = [float(v) for v in attitude.ravel()]
+        self._gyro = (0.0, 0.0, 0.0)
+        self._accel = (0.0, 0.0, GRAVITY_M_S2)
+        self._accel_lowpass = list(self._accel)
+        self._last_velocity: Sequence[float] | None = None
 
-    def update(self, R_world_torso: np.ndarray, velocity_m_s: np.ndarray, angular_velocity_rad_s: np.ndarray) -> None:
-        """New readings from the torso's orientation and world-frame linear and angular velocity."""
-        if self._last_velocity is None:
-            self._last_velocity = velocity_m_s
-        accel_world = (velocity_m_s - self._last_velocity) / self.dt_s + np.array([0.0, 0.0, GRAVITY_M_S2])
+    @property
+    def gyro_rad_s(self) -> np.ndarray:
+        """Angular rates about the torso's x, y, z axes."""
+        return np.array(self._gyro)
+
+    @property
+    def accel_m_s2(self) -> np.ndarray:
+        """Specific force along the torso's x, y, z axes."""
+        return np.array(self._accel)
+
+    def update(self, R_world_torso: Sequence[Sequence[float]], velocity_m_s: Sequence[float],
+               angular_velocity_rad_s: Sequence[float]) -> None:
+        """New readings from the torso's orientation (3x3, rows) and world-frame linear and angular velocity."""
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R_world_torso
+        vx, vy, vz = velocity_m_s
+        lx, ly, lz = velocity_m_s if self._last_velocity is None else self._last_velocity
         self._last_velocity = velocity_m_s
-        R_torso_world = R_world_torso.T
-        self.gyro_rad_s = R_torso_world @ angular_velocity_rad_s
-        self.accel_m_s2 = R_torso_world @ accel_world
+        dt = self.dt_s
+        ax, ay, az = (vx - lx) / dt, (vy - ly) / dt, (vz - lz) / dt + GRAVITY_M_S2
+        wx, wy, wz = angular_velocity_rad_s
+        # Torso frame = R_world_torso transposed times the world vector.
+        gyro = (r00 * wx + r10 * wy + r20 * wz, r01 * wx + r11 * wy + r21 * wz, r02 * wx + r12 * wy + r22 * wz)
+        accel = (r00 * ax + r10 * ay + r20 * az, r01 * ax + r11 * ay + r21 * az, r02 * ax + r12 * ay + r22 * az)
         if self.noise:
-            self.gyro_rad_s = self.gyro_rad_s + self._rng.normal(0.0, self.gyro_noise_rad_s, 3)
-            self.accel_m_s2 = self.accel_m_s2 + self._rng.normal(0.0, self.accel_noise_m_s2, 3)
-        self._accel_lowpass += self._alpha * (self.accel_m_s2 - self._accel_lowpass)
-        self._attitude = self._attitude @ _rotation_from_rates(self.gyro_rad_s * self.dt_s)
+            gyro_noise = self._rng.normal(0.0, self.gyro_noise_rad_s, 3).tolist()
+            accel_noise = self._rng.normal(0.0, self.accel_noise_m_s2, 3).tolist()
+            gyro = tuple(g + n for g, n in zip(gyro, gyro_noise))
+            accel = tuple(a + n for a, n in zip(accel, accel_noise))
+        self._gyro, self._accel = gyro, accel
+        lowpass, alpha = self._accel_lowpass, self._alpha
+        for i in range(3):
+            lowpass[i] += alpha * (accel[i] - lowpass[i])
+        self._attitude = _rotate(self._attitude, gyro[0] * dt, gyro[1] * dt, gyro[2] * dt)
 
     @property
     def heading_rad(self) -> float:
         """Yaw of the attitude integrated from the gyros since the last reset."""
-        return float(np.arctan2(self._attitude[1, 0], self._attitude[0, 0]))
+        return math.atan2(self._attitude[3], self._attitude[0])
 
     @property
     def tilt_rad(self) -> float:
         """Angle between the torso's up axis and the (low-passed) measured up direction."""
-        a = self._accel_lowpass
-        return float(np.arccos(np.clip(a[2] / max(np.linalg.norm(a), 1e-9), -1.0, 1.0)))
+        x, y, z = self._accel_lowpass
+        return math.acos(min(max(z / max(math.sqrt(x * x + y * y + z * z), 1e-9), -1.0), 1.0))
 
     @property
     def fallen(self) -> bool:
@@ -81,11 +107,15 @@ class Imu:
         return self.tilt_rad > self.fall_tilt_rad
 
 
-def _rotation_from_rates(rotation_vector: np.ndarray) -> np.ndarray:
-    """Rodrigues: the rotation by ``rotation_vector`` (axis times angle)."""
-    angle = float(np.linalg.norm(rotation_vector))
+def _rotate(attitude: list[float], rx: float, ry: float, rz: float) -> list[float]:
+    """``attitude`` (3x3, row-major) times the rotation by the vector (rx, ry, rz) (Rodrigues)."""
+    angle = math.sqrt(rx * rx + ry * ry + rz * rz)
     if angle < 1e-12:
-        return np.eye(3)
-    x, y, z = rotation_vector / angle
-    K = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * (K @ K)
+        return attitude
+    x, y, z = rx / angle, ry / angle, rz / angle
+    s, c = math.sin(angle), 1.0 - math.cos(angle)
+    d = (1.0 - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y,
+         c * x * y + s * z, 1.0 - c * (x * x + z * z), c * y * z - s * x,
+         c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y))
+    a = attitude
+    return [a[3 * i] * d[j] + a[3 * i + 1] * d[3 + j] + a[3 * i + 2] * d[6 + j] for i in range(3) for j in range(3)]

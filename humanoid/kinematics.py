@@ -88,16 +88,16 @@ class Kinematics:
         """Total mass of the model."""
         return float(sum(inertia.mass for inertia in self.model.inertias))
 
-    def _ik_problem(self, frames: tuple[str, ...], joints: tuple[str, ...], orientation_weight: float):
-        """Indices, limits and weights of an IK problem, computed once per frames and joints."""
-        key = (frames, joints, orientation_weight)
+    def _ik_problem(self, frames: tuple[str, ...], joints: tuple[str, ...], orientation_weight: float, damping: float):
+        """Indices, limits, weights and damping of an IK problem, computed once per problem."""
+        key = (frames, joints, orientation_weight, damping)
         if key not in self._ik_cache:
             q_index = np.array([self._joint(j).idx_q for j in joints])
             v_index = np.array([self._joint(j).idx_v for j in joints])
             weights = np.tile(np.r_[np.ones(3), np.full(3, orientation_weight)], len(frames))
             self._ik_cache[key] = ([self._frame_id(f) for f in frames], q_index, v_index,
                                    self.model.lowerPositionLimit[q_index], self.model.upperPositionLimit[q_index],
-                                   weights)
+                                   weights, damping * np.eye(len(joints)))
         return self._ik_cache[key]
 
     def solve_ik(self, q0: np.ndarray, targets: Mapping[str, tuple[np.ndarray, np.ndarray]],
@@ -108,27 +108,29 @@ class Kinematics:
         ``targets`` maps a frame to a world (position, 3x3 rotation). Damped least squares on the
         stacked 6-D errors, with orientation errors weighted by ``orientation_weight`` (metres per
         radian), so a chain with fewer than six joints gets the closest weighted pose. Joint limits
-        are respected. Returns the new configuration.
+        are respected. Returns the new configuration. The gait calls it 50 times a simulated
+        second, so the arrays are filled in place rather than stacked.
         """
         pin = self._pin
-        frame_ids, q_index, v_index, low, high, weights = self._ik_problem(tuple(targets), tuple(joints),
-                                                                           orientation_weight)
+        frame_ids, q_index, v_index, low, high, weights, damping_eye = self._ik_problem(
+            tuple(targets), tuple(joints), orientation_weight, damping)
         goals = list(targets.values())
         q = q0.copy()
         frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        error = np.empty(6 * len(frame_ids))
+        jac = np.empty((6 * len(frame_ids), len(v_index)))
         for _ in range(max_iterations):
             pin.computeJointJacobians(self.model, self.data, q)
             pin.updateFramePlacements(self.model, self.data)
-            errors, rows = [], []
-            for fid, (position, rotation) in zip(frame_ids, goals):
+            for k, (fid, (position, rotation)) in enumerate(zip(frame_ids, goals)):
                 placement = self.data.oMf[fid]
-                errors.append(np.asarray(position) - placement.translation)
-                errors.append(pin.log3(np.asarray(rotation) @ placement.rotation.T))
-                rows.append(pin.getFrameJacobian(self.model, self.data, fid, frame)[:, v_index])
-            error = np.concatenate(errors) * weights
-            if error @ error < tolerance * tolerance:
+                error[6 * k : 6 * k + 3] = np.asarray(position) - placement.translation
+                error[6 * k + 3 : 6 * k + 6] = pin.log3(np.asarray(rotation) @ placement.rotation.T)
+                jac[6 * k : 6 * k + 6] = pin.getFrameJacobian(self.model, self.data, fid, frame)[:, v_index]
+            weighted = error * weights
+            if weighted @ weighted < tolerance * tolerance:
                 break
-            jac = np.vstack(rows) * weights[:, None]
-            step = np.linalg.solve(jac.T @ jac + damping * np.eye(len(v_index)), jac.T @ error)
-            q[q_index] = np.clip(q[q_index] + step, low, high)
+            weighted_jac = jac * weights[:, None]
+            step = np.linalg.solve(weighted_jac.T @ weighted_jac + damping_eye, weighted_jac.T @ weighted)
+            q[q_index] = np.minimum(np.maximum(q[q_index] + step, low), high)
         return q

@@ -161,10 +161,10 @@ class Robot:
         while self._in_flight and self._in_flight[0][0] <= self._step_count:
             self.servos.set_targets(self._in_flight.pop(0)[1])
         self.servos.apply()
-        position, orientation = self._p.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client_id)
+        _, orientation = self._p.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client_id)
         velocity, angular = self._p.getBaseVelocity(self.body_id, physicsClientId=self.client_id)
-        R_world_torso = np.array(self._p.getMatrixFromQuaternion(orientation)).reshape(3, 3)
-        self.imu.update(R_world_torso, np.array(velocity), np.array(angular))
+        m = self._p.getMatrixFromQuaternion(orientation)
+        self.imu.update((m[0:3], m[3:6], m[6:9]), velocity, angular)
         self._step_count += 1
 
     def link_pose(self, link: str) -> tuple[np.ndarray, np.ndarray]:

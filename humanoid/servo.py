@@ -149,17 +149,25 @@ class ServoBank:
         return np.array([s[0] for s in states]), np.array([s[1] for s in states])
 
     def apply(self) -> None:
-        """Set this physics step's motor commands from the latched targets and the joint state."""
-        q, speed = self.joint_state()
-        error = self.targets_rad + self.offset_rad - q
-        error[np.abs(error) < self.deadband_rad] = 0.0
-        w0 = self.no_load_speed_rad_s
-        request = np.minimum(np.maximum(self.stiffness_1_s * error, -w0), w0)
-        line = self.stall_torque_nm * np.maximum(1.0 - np.abs(speed) / w0, 0.0)
-        torque_nm = np.where(request * speed > 0, line, self.stall_torque_nm) * self.torque_scale
+        """Set this physics step's motor commands from the latched targets and the joint state.
+
+        Plain Python over the servos: with 18 of them it costs half of the same arithmetic in
+        NumPy, whose per-call overhead dominates arrays this small, and it runs every physics step.
+        """
+        states = self._p.getJointStates(self.body_id, self.joint_indices, physicsClientId=self.client_id)
+        requests, forces = [], []
+        for (q, speed, _, _), target, offset, deadband, stiffness, w0, stall, scale in zip(
+                states, self.targets_rad.tolist(), self.offset_rad.tolist(), self.deadband_rad.tolist(),
+                self.stiffness_1_s.tolist(), self.no_load_speed_rad_s.tolist(), self.stall_torque_nm.tolist(),
+                self.torque_scale.tolist()):
+            error = target + offset - q
+            request = 0.0 if abs(error) < deadband else min(max(stiffness * error, -w0), w0)
+            torque_nm = stall * max(1.0 - abs(speed) / w0, 0.0) if request * speed > 0 else stall
+            requests.append(request)
+            forces.append(torque_nm * scale)
         self._p.setJointMotorControlArray(
             self.body_id, self.joint_indices, self._p.VELOCITY_CONTROL,
-            targetVelocities=request.tolist(), forces=torque_nm.tolist(), physicsClientId=self.client_id)
+            targetVelocities=requests, forces=forces, physicsClientId=self.client_id)
 
     def applied_torque_nm(self) -> np.ndarray:
         """Torque each motor applied in the last physics step."""

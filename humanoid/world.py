@@ -109,7 +109,8 @@ class HumanoidWorld(World):
                 self._look()
 
     def _look(self) -> None:
-        self.sighting: Sighting = self.vision.sense(self.client_id, self.robot.camera_poses())
+        with self.field.ground_unrendered():
+            self.sighting: Sighting = self.vision.sense(self.client_id, self.robot.camera_poses())
 
     def ball_distance_m(self) -> float:
         """Ground truth: horizontal distance from the robot's torso to the ball (evaluation only)."""

@@ -123,3 +123,15 @@ def test_bad_settings_are_refused(kwargs, match):
 def test_missing_cameras_are_refused(field):
     with pytest.raises(ValueError, match="right"):
         StereoVision().sense(field.client_id, {"left": stereo_head_poses(0, 0, 0, height_m=EYE_M)["left"]})
+
+
+@pytest.mark.parametrize("distance_m,offset_rad", [(0.5, 0.0), (1.4, -0.6), (2.0, 0.7), (1.0, 2.5)])
+def test_leaving_the_ground_unrendered_finds_the_same_blobs(field, distance_m, offset_rad):
+    poses = _head_looking(distance_m, 0.3, offset_rad)
+    window = Window.full(96)
+    with field.ground_unrendered():
+        bare = render(field.client_id, poses["left"], window)
+        hidden = [StereoVision(windowed=False).sense(field.client_id, poses) for _ in range(2)]
+    shown = render(field.client_id, poses["left"], window)
+    assert not np.array_equal(bare, shown)  # the ground really was left out, and is back
+    assert [StereoVision(windowed=False).sense(field.client_id, poses) for _ in range(2)] == hidden
