@@ -11,23 +11,24 @@ section numbers (§) refer to ``shared/spec/robot-shaping-ch1_3.md``, and every 
 is a parameter whose default is the notes' proposal (see ``docs/shaping.md``).
 
 The population is held as packed integers: each condition is a care mask and a value, each action
-an integer. Population-wide work (inhibition, tax, energy, GA) is NumPy; the per-cycle work on the
-match set is Python on bitsets (bit i = classifier i): for each message, the classifiers whose first
-and second condition it matches, cached until the population changes. NumPy calls cost ~1 us each
-whatever the size, so the ~55 tiny-array calls a cycle used to make cost more than its arithmetic.
+an integer. The per-cycle procedures (inhibition, matching, conflict resolution, roulette, bucket
+brigade, reinforcement, energy, the mutespec test) are compiled kernels in
+:mod:`shaping._kernels`, one call each: NumPy calls cost ~1 us whatever the size, so the ~30
+tiny-array calls a cycle used to make cost more than its arithmetic. Rule discovery (GA, covers,
+mutespec's rewrite) stays NumPy and Python, as do all random draws.
 """
 
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from collections import deque
-from itertools import accumulate
+from itertools import accumulate, chain
 from typing import Any, Callable, Sequence
 
 import numpy as np
 from sklearn.base import BaseEstimator
 
+from shaping import _kernels
 from shaping._params import Interval, Options, RandomState, validate
 from shaping.errors import MessageError, NotInitialised, ParameterError
 from shaping.messages import EFFECTOR_TAG, INTERNAL_TAG, MessageList, condition_string, parse_action, parse_condition
@@ -35,18 +36,7 @@ from shaping.messages import EFFECTOR_TAG, INTERNAL_TAG, MessageList, condition_
 _EMPTY = np.zeros(0, dtype=np.int64)
 FORMAT_VERSION = 1
 """Version of the data written by :meth:`ClassifierSystem.to_dict`."""
-_CACHE_SIZE = 4096  # messages whose condition bitsets are kept
-_PATCH_ROWS = 16  # a cached bitset is patched for up to this many rewritten classifiers, else recomputed
 _WEIGHT_FLOOR = 1e-6  # selection weight of a classifier whose bid is <= 0 (§2.3, proposed)
-
-
-def _both_matched(conditions: Sequence[tuple[int, int]]) -> int:
-    """Bitset of the classifiers whose two conditions are each matched by one of the messages."""
-    first = second = 0
-    for bits_first, bits_second in conditions:
-        first |= bits_first
-        second |= bits_second
-    return first & second
 
 
 def is_steady_state(energies: Sequence[float], window: int) -> bool:
@@ -67,31 +57,22 @@ class MatchSet:
 
     Attributes:
         message_list: The message list that was matched.
-        conditions: One ``(first, second)`` pair of bitsets per message: bit i of ``first`` is set
-            iff the message matches the first condition of classifier i.
+        hits: Boolean array ``(len(message_list), 2 * n_classifiers)``: message j matches
+            condition c of classifier i at column ``c * n_classifiers + i``.
         effector: MS-eff, the matched classifiers whose action is a motor message.
         internal: MS-int, the matched classifiers whose action is an internal message.
         n_classifiers: |CS|.
     """
 
-    __slots__ = ("message_list", "conditions", "effector", "internal", "n_classifiers")
+    __slots__ = ("message_list", "hits", "effector", "internal", "n_classifiers")
 
-    def __init__(self, message_list: MessageList, conditions: list[tuple[int, int]], effector: np.ndarray,
-                 internal: np.ndarray, n_classifiers: int) -> None:
+    def __init__(self, message_list: MessageList, hits: np.ndarray, effector: np.ndarray,
+                 internal: np.ndarray) -> None:
         self.message_list = message_list
-        self.conditions = conditions
+        self.hits = hits
         self.effector = effector
         self.internal = internal
-        self.n_classifiers = n_classifiers
-
-    @property
-    def hits(self) -> np.ndarray:
-        """Boolean array ``(len(message_list), 2 * n_classifiers)``: message j matches condition c
-        of classifier i at column ``c * n_classifiers + i``."""
-        n, n_bytes = self.n_classifiers, (self.n_classifiers + 7) // 8
-        packed = b"".join(bits.to_bytes(n_bytes, "little") for pair in self.conditions for bits in pair)
-        hits = np.unpackbits(np.frombuffer(packed, dtype=np.uint8), bitorder="little")
-        return hits.reshape(len(self.conditions), 2, 8 * n_bytes)[:, :, :n].reshape(-1, 2 * n).astype(bool)
+        self.n_classifiers = hits.shape[1] // 2
 
     @property
     def classifiers(self) -> np.ndarray:
@@ -290,19 +271,14 @@ class ClassifierSystem(BaseEstimator):
         self.action_ = action
         self.strength_ = np.full(n, float(self.initial_strength))
         self._is_effector = np.zeros(n, dtype=bool)
-        self._is_internal = np.zeros(n, dtype=bool)
+        self._everyone = np.ones(n, dtype=bool)  # the mask of matching without inhibition
         self._effector_code = np.zeros(n, dtype=np.int64)
         self._bid_factor = np.full(n, float(self.bid_coefficient))
         self._has_hash = np.zeros(n, dtype=bool)
-        self._n_bytes = (n + 7) // 8
-        self._effector_bits = self._internal_bits = self._hash_bits = 0  # bitsets of _is_effector, _is_internal, _has_hash
-        self._condition_bits: dict[int, tuple[tuple[int, int], int]] = {}  # message -> ((first, second), len(_written))
-        self._written: list[int] = []  # classifiers rewritten since the cache was emptied
-        # per classifier: rewards received, their sum, sum of squares (plain floats: updated a few at a time)
-        self._reward_count, self._reward_sum, self._reward_squares = [0.0] * n, [0.0] * n, [0.0] * n
+        # per classifier: rewards received, their sum, sum of squares, variance, variance ranked by mutespec
+        self._reward_statistics = np.zeros((5, n))
+        self._reward_count, _, _, self._reward_var, self._mutespec_var = self._reward_statistics  # row views
         self._n_varied = 0  # classifiers with two or more rewards
-        self._reward_var = np.zeros(n)
-        self._mutespec_var = np.zeros(n)
         self._refresh(np.arange(n))
         self._posted: tuple[list[int], list[list[int]], int] = ([], [], 0)  # MLI and MLEFF for the next cycle
         self.message_list_: MessageList | None = None
@@ -354,86 +330,29 @@ class ClassifierSystem(BaseEstimator):
         action = self.action_[rows]
         tag = (action >> self._payload_shift) & ((1 << self.tag_length) - 1)
         self._is_effector[rows] = tag == self.effector_tag
-        self._is_internal[rows] = tag != self.effector_tag
         self._effector_code[rows] = (action >> self._effector_shift) & ((1 << self.effector_length) - 1)
         care = self.care_[:, rows]
         self._has_hash[rows] = (care[0] & care[1]) != self._full
         if self.bid_specificity_exponent:
             specificity = (np.bitwise_count(care[0]) + np.bitwise_count(care[1])) / (2 * self.message_length)
             self._bid_factor[rows] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
-        self._effector_bits, self._internal_bits = self._bits(self._is_effector), self._bits(self._is_internal)
-        self._hash_bits = self._bits(self._has_hash)
-        self._clear_reward_statistics(rows.tolist())
-        self._reward_var[rows] = 0.0
-        self._mutespec_var[rows] = 0.0
-
-    def _clear_reward_statistics(self, rows: list[int]) -> None:
-        for r in rows:
-            if self._reward_count[r] >= 2.0:
-                self._n_varied -= 1
-            self._reward_count[r] = self._reward_sum[r] = self._reward_squares[r] = 0.0
+        self._n_varied -= int(np.count_nonzero(self._reward_count[rows] >= 2.0))
+        self._reward_statistics[:, rows] = 0.0
 
     def _refresh_few(self, rows: list[int]) -> None:
         tag_mask, code_mask, n = (1 << self.tag_length) - 1, (1 << self.effector_length) - 1, self.n_classifiers
         for r in rows:
             action = int(self.action_[r])
-            effector = (action >> self._payload_shift) & tag_mask == self.effector_tag
-            self._is_effector[r] = effector
-            self._is_internal[r] = not effector
-            bit = 1 << r
-            if effector:
-                self._effector_bits, self._internal_bits = self._effector_bits | bit, self._internal_bits & ~bit
-            else:
-                self._effector_bits, self._internal_bits = self._effector_bits & ~bit, self._internal_bits | bit
+            self._is_effector[r] = (action >> self._payload_shift) & tag_mask == self.effector_tag
             self._effector_code[r] = (action >> self._effector_shift) & code_mask
             care = int(self._care[r]), int(self._care[r + n])
-            self._has_hash[r] = hashed = care[0] & care[1] != self._full
-            self._hash_bits = self._hash_bits | bit if hashed else self._hash_bits & ~bit
+            self._has_hash[r] = care[0] & care[1] != self._full
             if self.bid_specificity_exponent:
                 specificity = (care[0].bit_count() + care[1].bit_count()) / (2 * self.message_length)
                 self._bid_factor[r] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
-            self._reward_var[r] = 0.0
-            self._mutespec_var[r] = 0.0
-        self._clear_reward_statistics(rows)
-
-    def _bits(self, mask: np.ndarray) -> int:
-        """The bitset of a boolean mask over the population."""
-        return int.from_bytes(np.packbits(mask, bitorder="little").tobytes(), "little")
-
-    def _split_indices(self, first: int, second: int) -> tuple[np.ndarray, np.ndarray]:
-        """The sorted classifier indices of two bitsets, unpacked in one go."""
-        if not first | second:
-            return _EMPTY, _EMPTY
-        width = 8 * self._n_bytes
-        packed = np.frombuffer((first | second << width).to_bytes(2 * self._n_bytes, "little"), dtype=np.uint8)
-        indices = np.unpackbits(packed, bitorder="little").nonzero()[0]
-        n_first = first.bit_count()
-        return indices[:n_first], indices[n_first:] - width
-
-    def _matches(self, message: int) -> tuple[int, int]:
-        """Bitsets of the classifiers whose first and second condition match ``message``.
-
-        A condition matches iff ``message & care == value``: one NumPy expression over the
-        population, cached per message; after covers and mutespec only the rewritten classifiers'
-        bits are redone, after a GA the cache is emptied.
-        """
-        written, entry = self._written, self._condition_bits.get(message)
-        if entry is not None and entry[1] == len(written):
-            return entry[0]
-        if entry is None or len(written) - entry[1] > _PATCH_ROWS:
-            hit = np.packbits(((message & self._care) == self._value).reshape(2, -1), axis=1, bitorder="little")
-            pair = int.from_bytes(hit[0].tobytes(), "little"), int.from_bytes(hit[1].tobytes(), "little")
-            if len(self._condition_bits) >= _CACHE_SIZE:
-                self._condition_bits.clear()
-        else:
-            (first, second), care, value, n = entry[0], self._care, self._value, self.n_classifiers
-            for r in written[entry[1]:]:
-                bit = 1 << r
-                first = first | bit if message & care.item(r) == value.item(r) else first & ~bit
-                second = second | bit if message & care.item(r + n) == value.item(r + n) else second & ~bit
-            pair = first, second
-        self._condition_bits[message] = pair, len(written)
-        return pair
+            if self._reward_count[r] >= 2.0:
+                self._n_varied -= 1
+            self._reward_statistics[:, r] = 0.0
 
     def _write(self, rows: np.ndarray, care: np.ndarray, value: np.ndarray, action: np.ndarray,
                strength: np.ndarray | float) -> None:
@@ -454,11 +373,6 @@ class ClassifierSystem(BaseEstimator):
             self.value_[:, rows] = value & care
             self.action_[rows] = action
             self.strength_[rows] = strength
-        if rows.size > _PATCH_ROWS or len(self._written) > _CACHE_SIZE:
-            self._condition_bits.clear()
-            self._written.clear()
-        else:
-            self._written.extend(rows.tolist())
         self._refresh(rows)
         gone = set(rows.tolist())
         posters = self._posted[1]
@@ -488,13 +402,11 @@ class ClassifierSystem(BaseEstimator):
         posted, posters, n_internal = self._posted
         message_list = MessageList(self._environment_messages(messages), posted, posters, n_internal)
         active = self.inhibition()
-        active = None if active is None else self._bits(active)
-        match_set = self._match(message_list, active)
+        match_set, by_environment = self._match(message_list, active)
         if active is not None and match_set.effector.size == 0:
             # inhibition must not leave the effectors without a proposal: weak classifiers stand in
-            active = None
-            match_set = self._match(message_list, None)
-        if not self._matched_by_environment(match_set, active):
+            match_set, by_environment = self._match(message_list, None)
+        if not by_environment:  # no active classifier is matched by MLENV alone
             self.cover_detector(match_set)
         action, effector_winners = self.resolve_conflict(match_set)
         internal_winners = self.auction(match_set)
@@ -529,38 +441,26 @@ class ClassifierSystem(BaseEstimator):
         """
         if self.inhibition_threshold is None:
             return None
-        strength = self.strength_
-        return strength >= self.inhibition_threshold * float(np.add.reduce(strength)) / self.n_classifiers
+        return _kernels.active(self.strength_, self.inhibition_threshold)
 
     def match(self, message_list: MessageList, active: np.ndarray | None = None) -> MatchSet:
         """Match every (active) classifier against every message.
 
         A condition matches a message iff ``message & care == value``; a classifier is in the
-        match set iff each of its two conditions matches at least one message (L80, L351). Each
-        message's matches are one NumPy expression over the population, kept as bitsets until the
-        population changes; a cycle then ORs and ANDs a few Python ints.
+        match set iff each of its two conditions matches at least one message (L80, L351). One
+        compiled pass over the population (:func:`shaping._kernels.match`).
 
         Args:
             active: Optional boolean mask of the classifiers that may match (see :meth:`inhibition`).
         """
-        return self._match(message_list, None if active is None else self._bits(active))
+        return self._match(message_list, active)[0]
 
-    def _match(self, message_list: MessageList, active: int | None) -> MatchSet:
-        cache, n_written = self._condition_bits, len(self._written)
-        conditions = []
-        for m in message_list.messages:  # the cache hit of _matches, inlined
-            entry = cache.get(m)
-            conditions.append(entry[0] if entry is not None and entry[1] == n_written else self._matches(m))
-        matched = _both_matched(conditions)
-        if active is not None:
-            matched &= active
-        effector, internal = self._split_indices(matched & self._effector_bits, matched & self._internal_bits)
-        return MatchSet(message_list, conditions, effector, internal, self.n_classifiers)
-
-    def _matched_by_environment(self, match_set: MatchSet, active: int | None) -> bool:
-        """Whether some active classifier has both conditions matched by MLENV messages alone."""
-        by_environment = _both_matched(match_set.conditions[: match_set.message_list.n_environment])
-        return bool(by_environment if active is None else by_environment & active)
+    def _match(self, message_list: MessageList, active: np.ndarray | None) -> tuple[MatchSet, bool]:
+        """The match set and whether some active classifier is matched by MLENV alone."""
+        hits, effector, internal, by_environment = _kernels.match(
+            message_list.values, message_list.n_environment, self._care, self._value, self._is_effector,
+            self._everyone if active is None else active)
+        return MatchSet(message_list, hits, effector, internal), by_environment
 
     def _bids(self, classifiers: np.ndarray) -> np.ndarray:
         """bid(C) = c_bid * spec(C)^beta * max(Str(C), 0) (§2.6.2, proposed)."""
@@ -579,17 +479,11 @@ class ClassifierSystem(BaseEstimator):
         """Position in ``classifiers`` drawn with probability proportional to max(bid, floor).
 
         Only the ratios of bids matter, so the weights are strengths (times spec^beta) floored at
-        floor / c_bid. The running sum and the search are C-level (itertools, bisect), which beats
-        NumPy's per-call overhead on match-set-sized arrays.
+        floor / c_bid (:func:`shaping._kernels.roulette`).
         """
-        weights = self.strength_.take(classifiers)
-        if self.bid_specificity_exponent:
-            weights = weights * self._bid_factor.take(classifiers) / self.bid_coefficient
-        weights, floor = weights.tolist(), _WEIGHT_FLOOR / self.bid_coefficient
-        if min(weights) < floor:
-            weights = [w if w >= floor else floor for w in weights]
-        cumulative = list(accumulate(weights))
-        return bisect_right(cumulative, self._uniform() * cumulative[-1])
+        return _kernels.roulette(classifiers, self.strength_, self._bid_factor, self.bid_coefficient,
+                                 bool(self.bid_specificity_exponent), _WEIGHT_FLOOR / self.bid_coefficient,
+                                 self._uniform())
 
     def resolve_conflict(self, match_set: MatchSet) -> tuple[int | None, np.ndarray]:
         """Conflict resolution (L81): choose the action by a bid-proportional roulette over MS-eff.
@@ -603,11 +497,11 @@ class ClassifierSystem(BaseEstimator):
         effector = match_set.effector
         if effector.size == 0:
             return None, _EMPTY
-        codes = self._effector_code.take(effector)
-        if effector.size == 1:
-            return int(codes[0]), effector
-        action = codes[self._roulette(effector)]
-        return int(action), effector[codes == action]
+        action, winners = _kernels.resolve(effector, self._effector_code, self.strength_, self._bid_factor,
+                                           self.bid_coefficient, bool(self.bid_specificity_exponent),
+                                           _WEIGHT_FLOOR / self.bid_coefficient,
+                                           self._uniform() if effector.size > 1 else 0.0)
+        return int(action), winners
 
     def auction(self, match_set: MatchSet) -> np.ndarray:
         """The auction (L81): draw |MLI| classifiers of MS-int without replacement, in proportion to bid.
@@ -643,8 +537,7 @@ class ClassifierSystem(BaseEstimator):
             reinforcement = float(reinforcement)
             if not math.isfinite(reinforcement):
                 raise MessageError(f"learn: reinforcement must be finite, got {reinforcement}")
-            winners = np.concatenate((effector_winners, internal_winners)) if internal_winners.size else effector_winners
-            self.bucket_brigade(match_set, winners)
+            self._pay_bids(match_set, effector_winners, internal_winners)
             self.reinforce(reinforcement, effector_winners)
             self.tax()
         self._posted = self._post(internal_winners, effector_winners if self.match_effector_messages else _EMPTY)
@@ -677,30 +570,16 @@ class ClassifierSystem(BaseEstimator):
         share of a posted message is split among its posters, the share of an environment
         message is lost (§2.6.2, proposed).
         """
-        if winners.size == 0:
-            return
-        strength = self.strength_
-        before = strength.take(winners).tolist()
-        if self.bid_specificity_exponent:
-            shares = [f * (s if s >= 0.0 else 0.0) for f, s in zip(self._bid_factor.take(winners).tolist(), before)]
-        else:
-            shares = [self.bid_coefficient * (s if s >= 0.0 else 0.0) for s in before]  # = _bids(winners)
-        strength.put(winners, [s - bid for s, bid in zip(before, shares)])
-        message_list = match_set.message_list
-        n_environment = message_list.n_environment
-        if len(message_list) == n_environment:
-            return
-        # matching[j][i]: message j matches a condition of winner i
-        winners = winners.tolist()
-        matching = [[bits >> w & 1 for w in winners] for bits in (first | second for first, second in match_set.conditions)]
-        shares = [bid / n_matching for bid, n_matching in zip(shares, map(sum, zip(*matching)))]
-        for matched, posters in zip(matching[n_environment:], message_list.posters):
-            if posters:
-                payment = sum([share for share, hit in zip(shares, matched) if hit])
-                if len(posters) > 1:
-                    payment /= len(posters)
-                for p in posters:
-                    strength[p] = strength.item(p) + payment
+        self._pay_bids(match_set, winners, _EMPTY)
+
+    def _pay_bids(self, match_set: MatchSet, first: np.ndarray, second: np.ndarray) -> None:
+        """The bucket brigade of the winners ``first`` then ``second`` (one kernel call for both)."""
+        posters = match_set.message_list.posters
+        _kernels.bucket_brigade(self.strength_, first, second, self._bid_factor, self.bid_coefficient,
+                                bool(self.bid_specificity_exponent), match_set.hits,
+                                match_set.message_list.n_environment,
+                                np.fromiter(chain.from_iterable(posters), np.int64),
+                                np.fromiter(accumulate(map(len, posters), initial=0), np.int64))
 
     def reinforce(self, reinforcement: float, classifiers: np.ndarray) -> None:
         """Give the trainer's reinforcement to the classifiers whose messages selected the action.
@@ -711,22 +590,9 @@ class ClassifierSystem(BaseEstimator):
         if classifiers.size == 0:
             return
         reward = reinforcement / classifiers.size if self.share_reinforcement else reinforcement
-        strength = self.strength_
-        strength.put(classifiers, [s + reward for s in strength.take(classifiers).tolist()])
-        if self.mutespec_threshold is None:
-            return
-        count, total, squares = self._reward_count, self._reward_sum, self._reward_squares
-        square, min_samples, hashed = reward * reward, self.mutespec_min_samples, self._hash_bits
-        reward_var, mutespec_var = self._reward_var, self._mutespec_var
-        for r in classifiers.tolist():
-            n = count[r] = count[r] + 1.0
-            t = total[r] = total[r] + reward
-            q = squares[r] = squares[r] + square
-            mean = t / n
-            reward_var[r] = variance = q / n - mean * mean  # rounding may leave -1e-15 for constant rewards
-            mutespec_var[r] = variance if n >= min_samples and hashed >> r & 1 else variance * 0.0
-            if n == 2.0:
-                self._n_varied += 1
+        self._n_varied += _kernels.reinforce(self.strength_, classifiers, reward, self._reward_statistics,
+                                             self._has_hash, self.mutespec_min_samples,
+                                             self.mutespec_threshold is not None)
 
     def tax(self) -> None:
         """Life tax (L86): every classifier loses ``life_tax`` of its strength each cycle."""
@@ -769,7 +635,7 @@ class ClassifierSystem(BaseEstimator):
         Steady state: the last k energies all lie within [min, max] of the k energies before them
         (k = ``energy_window``); the window restarts after every GA call.
         """
-        energy, t, window = float(np.add.reduce(self.strength_)), self._n_energies, self.energy_window
+        energy, t, window = _kernels.total(self.strength_), self._n_energies, self.energy_window
         self._n_energies += 1
         # Running max and min of the 2k window (monotonic queues of (energy, cycle), ties keep the
         # older): the last k all lie within [min, max] of the k before them iff the window's
@@ -863,11 +729,10 @@ class ClassifierSystem(BaseEstimator):
         row = np.array([int(strength.argmin())])
         self._write(row, care[:, None], (messages & care)[:, None], self._random_actions(1), self.strength_.mean())
         self.n_covered_ += 1
-        r, n, bit = int(row[0]), self.n_classifiers, 1 << int(row[0])
-        care, value = (int(self._care[r]), int(self._care[r + n])), (int(self._value[r]), int(self._value[r + n]))
-        match_set.conditions = [
-            tuple(bits | bit if m & care[c] == value[c] else bits & ~bit for c, bits in enumerate(pair))
-            for m, pair in zip(match_set.message_list.messages, match_set.conditions)]
+        r, n = int(row[0]), self.n_classifiers
+        matched = match_set.message_list.values
+        for c in (0, 1):
+            match_set.hits[:, c * n + r] = matched & self._care[c * n + r] == self._value[c * n + r]
         if self._is_effector[r]:
             match_set.effector = np.append(match_set.effector, r)
         else:
@@ -915,9 +780,8 @@ class ClassifierSystem(BaseEstimator):
         """
         if self.mutespec_threshold is None:
             return None
-        parent = int(self._mutespec_var.argmax())
-        variance = self._mutespec_var.item(parent)
-        if variance <= 0.0 or variance < self.mutespec_threshold * float(np.add.reduce(self._reward_var)) / self._n_varied:
+        parent, variance, total_variance = _kernels.oscillator(self._mutespec_var, self._reward_var)
+        if variance <= 0.0 or variance < self.mutespec_threshold * total_variance / self._n_varied:
             return None
         n = self.n_classifiers
         care = [int(self._care[parent]), int(self._care[parent + n])]

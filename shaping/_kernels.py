@@ -1,0 +1,260 @@
+"""Compiled kernels of the classifier system's per-cycle work (numba).
+
+A cycle works on a match set of ~70 of 300 classifiers: as NumPy it was ~30 calls of ~1 us
+overhead each whatever their size, as Python ~30 ns per bytecode. Each kernel does one procedure
+of :mod:`shaping.system` in one call. They perform the same floating-point operations in the same
+order as the Python/NumPy code they replaced (sums included: :func:`total` is NumPy's pairwise
+sum), so fixed-seed runs are the same bit for bit (``tests/shaping/test_lcs_fingerprint.py``).
+Random draws stay in Python, on the system's Generator, so the random stream is unchanged.
+``cache=True`` keeps the compiled code in ``__pycache__``: only the first import on a machine
+compiles.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+_PAIRWISE_BLOCK = 128  # NumPy's PW_BLOCKSIZE
+
+
+@njit(cache=True)
+def _block_sum(a: np.ndarray, lo: int, n: int) -> float:
+    """NumPy's sum of a block of at most 128 values: eight interleaved partial sums."""
+    if n < 8:
+        res = 0.0
+        for i in range(lo, lo + n):
+            res += a[i]
+        return res
+    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
+    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
+    i = lo + 8
+    end = lo + n - n % 8
+    while i < end:
+        r0 += a[i]
+        r1 += a[i + 1]
+        r2 += a[i + 2]
+        r3 += a[i + 3]
+        r4 += a[i + 4]
+        r5 += a[i + 5]
+        r6 += a[i + 6]
+        r7 += a[i + 7]
+        i += 8
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    for j in range(i, lo + n):
+        res += a[j]
+    return res
+
+
+@njit(cache=True)
+def total(a: np.ndarray) -> float:
+    """``np.add.reduce(a)`` of a 1-d float64 array, bit for bit, without NumPy's call overhead.
+
+    NumPy's pairwise summation (numpy/_core/src/umath/loops_utils.h.src): blocks of up to 128
+    values, halves (cut at a multiple of 8) added recursively. The recursion is unrolled onto a
+    stack because numba's cache cannot reload self-recursive functions (they crash).
+    """
+    if a.size <= _PAIRWISE_BLOCK:
+        return _block_sum(a, 0, a.size)
+    # post-order walk: (lo, n, halves done); partial sums wait on `sums`
+    todo = np.empty((128, 3), dtype=np.int64)
+    sums = np.empty(128)
+    todo[0, 0], todo[0, 1], todo[0, 2] = 0, a.size, 0
+    n_todo, n_sums = 1, 0
+    while n_todo:
+        n_todo -= 1
+        lo, n, done = todo[n_todo, 0], todo[n_todo, 1], todo[n_todo, 2]
+        if done:
+            sums[n_sums - 2] += sums[n_sums - 1]
+            n_sums -= 1
+        elif n <= _PAIRWISE_BLOCK:
+            sums[n_sums] = _block_sum(a, lo, n)
+            n_sums += 1
+        else:
+            half = n // 2
+            half -= half % 8
+            todo[n_todo, 2] = 1
+            todo[n_todo + 1, 0], todo[n_todo + 1, 1], todo[n_todo + 1, 2] = lo + half, n - half, 0
+            todo[n_todo + 2, 0], todo[n_todo + 2, 1], todo[n_todo + 2, 2] = lo, half, 0
+            n_todo += 3
+    return sums[0]
+
+
+@njit(cache=True)
+def active(strength: np.ndarray, threshold: float) -> np.ndarray:
+    """ICS inhibition mask: Str >= threshold * mean Str (the mean as ``total(strength) / n``)."""
+    bound = threshold * total(strength) / strength.size
+    return strength >= bound
+
+
+@njit(cache=True)
+def match(messages: np.ndarray, n_environment: int, care: np.ndarray, value: np.ndarray,
+          is_effector: np.ndarray, active: np.ndarray):
+    """Match the active classifiers against the message list.
+
+    Args:
+        messages: The message list, MLENV first (``n_environment`` of them).
+        care, value: Flat ``(2n,)`` condition masks and values, condition c of classifier i at c*n+i.
+        active: Boolean mask of the classifiers that may match.
+
+    Returns:
+        ``(hits, effector, internal, by_environment)``: ``hits[j, c*n+i]`` iff message j matches
+        condition c of classifier i; the sorted indices of the matched effector and internal
+        classifiers (both conditions matched by some message, and active); whether some active
+        classifier has both conditions matched by MLENV alone (else the cover detector runs).
+    """
+    n = is_effector.size
+    hits = np.empty((messages.size, 2 * n), dtype=np.bool_)
+    for j in range(messages.size):
+        m = messages[j]
+        for c in range(2 * n):
+            hits[j, c] = m & care[c] == value[c]
+    effector = np.empty(n, dtype=np.int64)
+    internal = np.empty(n, dtype=np.int64)
+    n_effector = n_internal = 0
+    by_environment = False
+    for i in range(n):
+        if not active[i]:
+            continue
+        first = second = False
+        for j in range(messages.size):
+            first |= hits[j, i]
+            second |= hits[j, n + i]
+            if j + 1 == n_environment and first and second:
+                by_environment = True
+        if first and second:
+            if is_effector[i]:
+                effector[n_effector] = i
+                n_effector += 1
+            else:
+                internal[n_internal] = i
+                n_internal += 1
+    return hits, effector[:n_effector], internal[:n_internal], by_environment
+
+
+@njit(cache=True)
+def roulette(classifiers: np.ndarray, strength: np.ndarray, bid_factor: np.ndarray, bid_coefficient: float,
+             use_bid_factor: bool, floor: float, uniform: float) -> int:
+    """Position in ``classifiers`` drawn with probability proportional to max(weight, floor).
+
+    The weight is the strength (times spec^beta / c_bid with ``use_bid_factor``): only the ratios
+    of bids matter. ``uniform`` is the draw in [0, 1); the position is that of the first running
+    sum above ``uniform`` times the total (clipped to the last position should rounding reach it).
+    """
+    weights = np.empty(classifiers.size)
+    for j in range(classifiers.size):
+        w = strength[classifiers[j]]
+        if use_bid_factor:
+            w = w * bid_factor[classifiers[j]] / bid_coefficient
+        weights[j] = w if w >= floor else floor
+    running = 0.0
+    for j in range(classifiers.size):
+        running += weights[j]
+        weights[j] = running
+    target = uniform * running
+    for j in range(classifiers.size):
+        if weights[j] > target:
+            return j
+    return classifiers.size - 1
+
+
+@njit(cache=True)
+def resolve(effector: np.ndarray, effector_code: np.ndarray, strength: np.ndarray, bid_factor: np.ndarray,
+            bid_coefficient: float, use_bid_factor: bool, floor: float, uniform: float):
+    """Conflict resolution over a non-empty MS-eff: ``(command, the classifiers proposing it)``.
+
+    A single classifier wins without a draw (``uniform`` is then ignored).
+    """
+    if effector.size == 1:
+        return effector_code[effector[0]], effector
+    winner = roulette(effector, strength, bid_factor, bid_coefficient, use_bid_factor, floor, uniform)
+    command = effector_code[effector[winner]]
+    winners = np.empty(effector.size, dtype=np.int64)
+    count = 0
+    for i in effector:
+        if effector_code[i] == command:
+            winners[count] = i
+            count += 1
+    return command, winners[:count]
+
+
+@njit(cache=True)
+def bucket_brigade(strength: np.ndarray, first: np.ndarray, second: np.ndarray, bid_factor: np.ndarray,
+                   bid_coefficient: float, use_bid_factor: bool, hits: np.ndarray, n_environment: int,
+                   posters: np.ndarray, poster_starts: np.ndarray) -> None:
+    """The winners (``first`` then ``second``) pay their bids to the posters of the messages that
+    matched their conditions, in place on ``strength``.
+
+    A bid is split equally among the messages matching a condition of its payer; a posted
+    message's share is split among its posters (``posters[poster_starts[j]:poster_starts[j+1]]``
+    for posted message j), an environment message's share is lost.
+    """
+    n = strength.size
+    winners = np.concatenate((first, second))
+    if winners.size == 0:
+        return
+    bids = np.empty(winners.size)
+    for k in range(winners.size):
+        w = winners[k]
+        s = strength[w]
+        positive = s if s >= 0.0 else 0.0
+        bids[k] = bid_factor[w] * positive if use_bid_factor else bid_coefficient * positive
+    for k in range(winners.size):
+        strength[winners[k]] -= bids[k]
+    n_messages = hits.shape[0]
+    if n_messages == n_environment:
+        return
+    for k in range(winners.size):
+        w, n_matching = winners[k], 0
+        for j in range(n_messages):
+            n_matching += hits[j, w] or hits[j, n + w]
+        bids[k] /= n_matching
+    for j in range(n_environment, n_messages):
+        lo, hi = poster_starts[j - n_environment], poster_starts[j - n_environment + 1]
+        if hi == lo:
+            continue
+        payment = 0.0
+        for k in range(winners.size):
+            if hits[j, winners[k]] or hits[j, n + winners[k]]:
+                payment += bids[k]
+        if hi - lo > 1:
+            payment /= hi - lo
+        for p in posters[lo:hi]:
+            strength[p] += payment
+
+
+@njit(cache=True)
+def reinforce(strength: np.ndarray, classifiers: np.ndarray, reward: float, statistics: np.ndarray,
+              has_hash: np.ndarray, min_samples: int, record: bool) -> int:
+    """Add ``reward`` to the classifiers' strengths and, with ``record``, to their reward statistics.
+
+    ``statistics`` rows: count, sum, sum of squares, var(R_C) = E[R^2] - E[R]^2, and the variance
+    mutespec ranks by (0 below ``min_samples`` rewards or without a ``#``). Returns how many
+    classifiers reached two rewards (the mean variance is over those).
+    """
+    for r in classifiers:
+        strength[r] += reward
+    if not record:
+        return 0
+    count, sums, squares, variance, ranked = statistics[0], statistics[1], statistics[2], statistics[3], statistics[4]
+    square, n_varied = reward * reward, 0
+    for r in classifiers:
+        n = count[r] = count[r] + 1.0
+        t = sums[r] = sums[r] + reward
+        q = squares[r] = squares[r] + square
+        mean = t / n
+        v = variance[r] = q / n - mean * mean  # rounding may leave -1e-15 for constant rewards
+        ranked[r] = v if n >= min_samples and has_hash[r] else v * 0.0
+        if n == 2.0:
+            n_varied += 1
+    return n_varied
+
+
+@njit(cache=True)
+def oscillator(ranked: np.ndarray, variance: np.ndarray):
+    """``(index, value)`` of the first maximum of ``ranked`` and ``total(variance)``, for mutespec."""
+    best = 0
+    for i in range(1, ranked.size):
+        if ranked[i] > ranked[best]:
+            best = i
+    return best, ranked[best], total(variance)
