@@ -61,6 +61,22 @@ class Decision:
     selected: Mapping[str, str]
 
 
+class StimulusResponseLCS(ClassifierSystem):
+    """A module that answers its input only: no classifier posts to the internal message list.
+
+    The book's switch-architecture rules (L846 note 5: Chase 15, Escape 18, switch 6 bits, i.e.
+    k = 5, 6 and 2) have actions that are a motor command and an upward bit, or a selection, with
+    no room for a tag, so they cannot post internal messages; and an S-R task needs none (L290).
+    Random classifiers are all effector classifiers (``effector_fraction=1.0``), but crossover
+    and mutation of the action's tag bits still make internal ones, whose messages — posted as
+    they are, tag ``00`` included — would be matched next cycle as if they were sensor or upward
+    bits. Here such classifiers match but never post.
+    """
+
+    def auction(self, match_set):
+        return match_set.internal[:0]
+
+
 def _bits_for(n: int) -> int:
     return max(1, math.ceil(math.log2(n))) if n > 1 else 0
 
@@ -74,6 +90,8 @@ class Architecture:
         motor_bits: Width of a motor command (4 for two motors, 2 in Find Hidden).
         n_classifiers: Default population of a module without ``n_classifiers``.
         lcs_params: Further :class:`ClassifierSystem` parameters for every module.
+        stimulus_response: Build every module as a :class:`StimulusResponseLCS` (no internal
+            messages), as the book's Ch. 4 architectures are.
         random_state: Seed of the modules' generators (each module gets its own stream).
 
     Raises:
@@ -83,10 +101,11 @@ class Architecture:
 
     def __init__(self, description: Mapping[str, Any], *, sensors: Mapping[str, int], motor_bits: int,
                  n_classifiers: int = 300, lcs_params: Mapping[str, Any] | None = None,
-                 random_state: int | None = None) -> None:
+                 stimulus_response: bool = False, random_state: int | None = None) -> None:
         self.description = copy.deepcopy(dict(description))
         self.sensors = dict(sensors)
         self.motor_bits = motor_bits
+        self.stimulus_response = stimulus_response
         specs = self._check(self.description)
         self.specs = specs
         self.parent = {child: name for name, s in specs.items() for child in s.get("selects", ())}
@@ -226,7 +245,7 @@ class Architecture:
         params.setdefault("ga_n_replaced", max(1, n // 10))  # m = 10% of |CS| whatever the module's size
         params.update(message_length=k, tag_length=TAG_BITS, effector_length=effector_length, n_classifiers=n,
                       random_state=np.random.default_rng(seed))
-        return ClassifierSystem(**params).reset()
+        return (StimulusResponseLCS if self.stimulus_response else ClassifierSystem)(**params).reset()
 
     def to_dict(self) -> dict[str, Any]:
         """The description, with the current frozen set (JSON-ready)."""

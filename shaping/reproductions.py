@@ -22,7 +22,7 @@ import numpy as np
 
 from hfa.files import save_figure, write_atomic
 from hfa.runner import run_trials
-from shaping.architectures import Architecture, distributed_input, monolithic, two_level_switch
+from shaping.architectures import Architecture, StimulusResponseLCS, distributed_input, monolithic, two_level_switch
 from shaping.policies import SteadyStateMonitor, holistic, modular
 from shaping.sessions import Session
 from shaping.trainers import ChaseEscapeTrainer, ChaseFeedEscapeTrainer, ChaseTrainer, SearchTrainer
@@ -34,6 +34,9 @@ docs/shaping-reproduction.md): the notes' p_# = 0.33 and life tax 0.005 (the Cla
 defaults); no internal classifiers, as S-R tasks need no internal messages (L290); and rules that
 read their input only, not last cycle's effector message (the switch architecture's rule lengths,
 L846 note 5, leave no room for tagging actions)."""
+ARCH_PARAMS = {"lcs_params": LCS_PARAMS, "stimulus_response": True}
+"""Every module is a stimulus-response LCS: no classifier posts internal messages (the same rule
+lengths; see shaping.architectures.StimulusResponseLCS)."""
 JUDGE = "intention"
 """Moves are judged against where the objects are when the mouse moves (see shaping.chase)."""
 CURVE_WINDOW = 250
@@ -126,11 +129,11 @@ def chase_escape_trial(seed: int, *, condition: str, cycles: int, test_cycles: i
     world = ChaseEscapeWorld()
     if condition == "monolithic":
         arch = Architecture(monolithic(list(world.sensor_widths)), sensors=world.sensor_widths, motor_bits=world.motor_bits,
-                            n_classifiers=300, lcs_params=LCS_PARAMS, random_state=seed)
+                            n_classifiers=300, random_state=seed, **ARCH_PARAMS)
         policy = holistic(arch, cycles)
     else:
         arch = Architecture(two_level_switch({"chase": CHASE_FIELDS, "escape": ESCAPE_FIELDS}), sensors=world.sensor_widths,
-                            motor_bits=world.motor_bits, n_classifiers=100, lcs_params=LCS_PARAMS, random_state=seed)
+                            motor_bits=world.motor_bits, n_classifiers=100, random_state=seed, **ARCH_PARAMS)
         policy = holistic(arch, cycles) if condition == "holistic-switch" else modular(arch, basic_cycles=cycles, switch_cycles=cycles)
     session = Session(ChaseEscapeWorld, ChaseEscapeTrainer(judge=JUDGE), arch, seed=seed).train(policy)
     return {"test": session.test(test_cycles).performance(), "curve": windowed(session.curve, CURVE_WINDOW),
@@ -179,7 +182,7 @@ CFE_CYCLES = 30000
 
 def cfe_trial(seed: int, *, condition: str, cycles: int, test_cycles: int) -> dict[str, Any]:
     world = ChaseFeedEscapeWorld()
-    common = dict(sensors=world.sensor_widths, motor_bits=world.motor_bits, lcs_params=LCS_PARAMS, random_state=seed)
+    common = dict(sensors=world.sensor_widths, motor_bits=world.motor_bits, random_state=seed, **ARCH_PARAMS)
     if condition == "monolithic":
         arch = Architecture(monolithic([g[0] for g in CFE_GROUPS]), n_classifiers=300, **common)
         policy = holistic(arch, cycles)
@@ -238,7 +241,7 @@ def search_trial(seed: int, *, granularity: int | None, cycles: int) -> dict[str
         correct = [program.judge_move(world.execute(int(rng.integers(16)))).correct for _ in range(cycles)]
     else:
         arch = Architecture(monolithic(["sonar_level"]), sensors=world.sensor_widths, motor_bits=world.motor_bits,
-                            n_classifiers=300, lcs_params=LCS_PARAMS, random_state=seed)
+                            n_classifiers=300, random_state=seed, **ARCH_PARAMS)
         session = Session(lambda: SearchWorld(granularity=granularity), program, arch, seed=seed).train(holistic(arch, cycles))
         correct = session.curve
     return {"P": float(np.mean(correct)), "curve": windowed(correct, CURVE_WINDOW)}
@@ -280,10 +283,8 @@ BOOK_TABLE_4_4 = {"max_P": (0.85, 0.95), "cycles_to_0.67": (3112, 1797), "s_per_
 def chase_lcs_trial(seed: int, *, variant: str, cycles: int) -> dict[str, Any]:
     """The Chase task (shaping.chase) learned by one LCS0/ICS variant, with timing and GA calls."""
     from shaping.chase import ChaseTrainer, ChaseWorld
-    from shaping.system import ClassifierSystem
-
     world, trainer = ChaseWorld(random_state=seed), ChaseTrainer()
-    lcs = ClassifierSystem.lcs0(**LCS_PARAMS, **ICS_VARIANTS[variant], random_state=seed).reset()
+    lcs = StimulusResponseLCS.lcs0(**LCS_PARAMS, **ICS_VARIANTS[variant], random_state=seed).reset()
     message = world.reset(seed=seed)
     correct = np.zeros(cycles, dtype=bool)
     start = time.perf_counter()
@@ -401,7 +402,7 @@ def head_to_head_trial(seed: int, *, lcs_cycles: int, test_cycles: int, episodes
 
     automaton_p = _judged_test(world, automaton_drives, test_cycles)
     arch = Architecture(monolithic(["light_position"]), sensors=world.sensor_widths, motor_bits=world.motor_bits,
-                        n_classifiers=300, lcs_params=LCS_PARAMS, random_state=seed)
+                        n_classifiers=300, random_state=seed, **ARCH_PARAMS)
     session = Session(ChaseWorld, ChaseTrainer(judge=JUDGE), arch, seed=seed).train(holistic(arch, lcs_cycles))
     lcs_p = session.test(test_cycles).performance()["global"]
     return {"automaton": automaton_p, "n_examples": len(auto.examples), "demonstrated_cycles": episodes * episode_cycles,
