@@ -179,18 +179,17 @@ def resolve(effector: np.ndarray, effector_code: np.ndarray, strength: np.ndarra
 
 
 @njit(cache=True)
-def bucket_brigade(strength: np.ndarray, first: np.ndarray, second: np.ndarray, bid_factor: np.ndarray,
-                   bid_coefficient: float, use_bid_factor: bool, hits: np.ndarray, n_environment: int,
-                   posters: np.ndarray, poster_starts: np.ndarray) -> None:
-    """The winners (``first`` then ``second``) pay their bids to the posters of the messages that
-    matched their conditions, in place on ``strength``.
+def bucket_brigade(strength: np.ndarray, winners: np.ndarray, bid_factor: np.ndarray, bid_coefficient: float,
+                   use_bid_factor: bool, hits: np.ndarray, n_environment: int, posters: np.ndarray,
+                   poster_starts: np.ndarray) -> None:
+    """The (distinct) winners pay their bids to the posters of the messages that matched their
+    conditions, in place on ``strength``.
 
     A bid is split equally among the messages matching a condition of its payer; a posted
     message's share is split among its posters (``posters[poster_starts[j]:poster_starts[j+1]]``
     for posted message j), an environment message's share is lost.
     """
     n = strength.size
-    winners = np.concatenate((first, second))
     if winners.size == 0:
         return
     bids = np.empty(winners.size)
@@ -221,6 +220,13 @@ def bucket_brigade(strength: np.ndarray, first: np.ndarray, second: np.ndarray, 
             payment /= hi - lo
         for p in posters[lo:hi]:
             strength[p] += payment
+
+
+@njit(cache=True)
+def scale(strength: np.ndarray, factor: float) -> None:
+    """``strength *= factor`` in place (the life tax), without NumPy's call overhead."""
+    for i in range(strength.size):
+        strength[i] *= factor
 
 
 @njit(cache=True)

@@ -537,7 +537,8 @@ class ClassifierSystem(BaseEstimator):
             reinforcement = float(reinforcement)
             if not math.isfinite(reinforcement):
                 raise MessageError(f"learn: reinforcement must be finite, got {reinforcement}")
-            self._pay_bids(match_set, effector_winners, internal_winners)
+            winners = np.concatenate((effector_winners, internal_winners)) if internal_winners.size else effector_winners
+            self.bucket_brigade(match_set, winners)
             self.reinforce(reinforcement, effector_winners)
             self.tax()
         self._posted = self._post(internal_winners, effector_winners if self.match_effector_messages else _EMPTY)
@@ -570,12 +571,8 @@ class ClassifierSystem(BaseEstimator):
         share of a posted message is split among its posters, the share of an environment
         message is lost (§2.6.2, proposed).
         """
-        self._pay_bids(match_set, winners, _EMPTY)
-
-    def _pay_bids(self, match_set: MatchSet, first: np.ndarray, second: np.ndarray) -> None:
-        """The bucket brigade of the winners ``first`` then ``second`` (one kernel call for both)."""
         posters = match_set.message_list.posters
-        _kernels.bucket_brigade(self.strength_, first, second, self._bid_factor, self.bid_coefficient,
+        _kernels.bucket_brigade(self.strength_, winners, self._bid_factor, self.bid_coefficient,
                                 bool(self.bid_specificity_exponent), match_set.hits,
                                 match_set.message_list.n_environment,
                                 np.fromiter(chain.from_iterable(posters), np.int64),
@@ -597,7 +594,7 @@ class ClassifierSystem(BaseEstimator):
     def tax(self) -> None:
         """Life tax (L86): every classifier loses ``life_tax`` of its strength each cycle."""
         if self.life_tax:
-            self.strength_ *= 1.0 - self.life_tax
+            _kernels.scale(self.strength_, 1.0 - self.life_tax)
 
     def _post(self, internal_winners: np.ndarray, effector_winners: np.ndarray) -> tuple[list[int], list[list[int]], int]:
         """The next cycle's MLI and MLEFF, each message kept once with the list of its posters."""

@@ -1,7 +1,7 @@
 """Fixed-seed runs reproduce, bit for bit, the results of the pure-Python/NumPy implementation.
 
-The digests were computed before the per-cycle work moved to compiled kernels (shaping/_kernels.py):
-any change of the random stream, of an operation's order or of a rounding shows up here. The
+The digests were computed before the per-cycle work moved to compiled kernels
+(shaping/_kernels.py): any change of the random stream, of an operation's order or of a rounding shows up here. The
 experiments built on the classifier system rely on this.
 """
 
@@ -15,14 +15,16 @@ from shaping.chase import ChaseTrainer, ChaseWorld
 
 CONFIGS = {
     "ics": ({}, "398cab98bb151c2f"),
-    "lcs0": ({"ga_trigger": "period", "mutespec_threshold": None, "inhibition_threshold": None}, "c5e8a9f54acdb8a6"),
+    "lcs0": ({"ga_trigger": "period", "mutespec_threshold": None, "inhibition_threshold": None},
+             "c5e8a9f54acdb8a6"),
     "message_list_2": ({"message_list_length": 2}, "ee16d9ff204f7baa"),
     "message_list_4": ({"message_list_length": 4}, "a80de17586cbdd65"),
     "no_effector_messages": ({"match_effector_messages": False}, "497a5fbe49bdd783"),
     "whole_reinforcement": ({"share_reinforcement": False}, "a53dccc915b82030"),
     "specificity_bids": ({"bid_specificity_exponent": 1.5}, "902ae9f969f40993"),
-    "two_messages_lcs0": ({"ga_trigger": "period", "ga_period": 200, "mutespec_threshold": None,
-                           "inhibition_threshold": None, "message_list_length": 3, "bid_specificity_exponent": 0.5}, "72a54613b02ff58e"),
+    "lcs0_list_3_specificity": ({"ga_trigger": "period", "ga_period": 200, "mutespec_threshold": None,
+                                 "inhibition_threshold": None, "message_list_length": 3,
+                                 "bid_specificity_exponent": 0.5}, "72a54613b02ff58e"),
 }
 
 
