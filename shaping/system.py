@@ -253,6 +253,8 @@ class ClassifierSystem(BaseEstimator):
         self._payload_shift = k - self.tag_length
         self._effector_shift = k - self.tag_length - self.effector_length
         self._bit_weights = (1 << np.arange(k - 1, -1, -1)).astype(np.int64)
+        self._use_bid_factor = bool(self.bid_specificity_exponent)  # bids weighted by spec^beta
+        self._floor_weight = _WEIGHT_FLOOR / self.bid_coefficient  # the bid floor as a roulette weight
         if rules is None:
             care = self._random_masks(2 * n, 1.0 - self.hash_probability).reshape(2, n)
             value = self.rng_.integers(0, 1 << k, size=(2, n), dtype=np.int64) & care
@@ -482,8 +484,7 @@ class ClassifierSystem(BaseEstimator):
         floor / c_bid (:func:`shaping._kernels.roulette`).
         """
         return _kernels.roulette(classifiers, self.strength_, self._bid_factor, self.bid_coefficient,
-                                 bool(self.bid_specificity_exponent), _WEIGHT_FLOOR / self.bid_coefficient,
-                                 self._uniform())
+                                 self._use_bid_factor, self._floor_weight, self._uniform())
 
     def resolve_conflict(self, match_set: MatchSet) -> tuple[int | None, np.ndarray]:
         """Conflict resolution (L81): choose the action by a bid-proportional roulette over MS-eff.
@@ -498,8 +499,7 @@ class ClassifierSystem(BaseEstimator):
         if effector.size == 0:
             return None, _EMPTY
         action, winners = _kernels.resolve(effector, self._effector_code, self.strength_, self._bid_factor,
-                                           self.bid_coefficient, bool(self.bid_specificity_exponent),
-                                           _WEIGHT_FLOOR / self.bid_coefficient,
+                                           self.bid_coefficient, self._use_bid_factor, self._floor_weight,
                                            self._uniform() if effector.size > 1 else 0.0)
         return int(action), winners
 
@@ -573,7 +573,7 @@ class ClassifierSystem(BaseEstimator):
         """
         posters = match_set.message_list.posters
         _kernels.bucket_brigade(self.strength_, winners, self._bid_factor, self.bid_coefficient,
-                                bool(self.bid_specificity_exponent), match_set.hits,
+                                self._use_bid_factor, match_set.hits,
                                 match_set.message_list.n_environment,
                                 np.fromiter(chain.from_iterable(posters), np.int64),
                                 np.fromiter(accumulate(map(len, posters), initial=0), np.int64))
