@@ -1,13 +1,13 @@
 """Compiled kernels of the classifier system's per-cycle work (numba).
 
-A cycle works on a match set of ~70 of 300 classifiers: as NumPy it was ~30 calls of ~1 us
+A cycle works on a match set of a few dozen of 300 classifiers: as NumPy it was ~30 calls of ~1 us
 overhead each whatever their size, as Python ~30 ns per bytecode. Each kernel does one procedure
 of :mod:`shaping.system` in one call. They perform the same floating-point operations in the same
 order as the Python/NumPy code they replaced (sums included: :func:`total` is NumPy's pairwise
 sum), so fixed-seed runs are the same bit for bit (``tests/shaping/test_lcs_fingerprint.py``).
 Random draws stay in Python, on the system's Generator, so the random stream is unchanged.
-``cache=True`` keeps the compiled code in ``__pycache__``: only the first import on a machine
-compiles.
+``cache=True`` keeps the compiled code in ``__pycache__``: only the first use on a machine (or
+after this file changes) compiles, ~4 s.
 """
 
 from __future__ import annotations
