@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from shaping.architectures import (Architecture, DescriptionError, distributed_input, monolithic, three_level_switch,
-                                   two_level_switch)
+from shaping.architectures import (Architecture, DescriptionError, StimulusResponseLCS, distributed_input, monolithic,
+                                   three_level_switch, two_level_switch)
 from shaping.worlds import ChaseEscapeWorld, ChaseFeedEscapeWorld
 
 CE = ChaseEscapeWorld().sensor_widths
@@ -123,3 +123,22 @@ def test_unknown_module_in_freeze_and_learn():
     arch.act(dict.fromkeys(CE, 0))
     with pytest.raises(DescriptionError, match="did not act"):
         arch.learn({"other": 1.0})
+
+
+@pytest.mark.parametrize("stimulus_response, posted", [(False, [0b0010]), (True, [])])
+def test_stimulus_response_modules_post_no_internal_messages(stimulus_response, posted):
+    # A GA-made internal classifier whose action carries the environment tag 00 ("select chase, bit
+    # pattern 10") would be read next cycle as the switch's input; a stimulus-response module never posts it.
+    arch = build(two_level_switch({"chase": CHASE, "escape": ESCAPE}), stimulus_response=stimulus_response,
+                 lcs_params={"match_effector_messages": False})
+    switch = arch.modules["switch"]
+    switch.reset(rules=_rules(7, "0011", "10" + "1" + "0") + _rules(6, "0011", "0010") + _rules(7, "0010", "10" + "0" + "0"))
+    arch.modules["chase"].reset(rules=_rules(20, "#" * 7, "10" + "1111" + "1"))
+    arch.modules["escape"].reset(rules=_rules(20, "#" * 7, "10" + "0101" + "1"))  # both bits 1: input 0011
+    selected = set()
+    for _ in range(20):
+        selected.add(arch.act(dict.fromkeys(CE, 0)).selected["switch"])
+        arch.learn({})
+    assert switch.message_list_.messages[switch.message_list_.n_environment:] == posted
+    assert selected == ({"escape"} if stimulus_response else {"chase", "escape"})  # the spoofed input 10 selects chase
+    assert isinstance(switch, StimulusResponseLCS) == stimulus_response
