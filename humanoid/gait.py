@@ -8,19 +8,21 @@ the linear inverted pendulum whose zero-moment point steps from sole to sole. Tu
 the hip yaws: the feet turn relative to the hips while on the ground, the way a step is taken.
 Step length, turn and stepping amplitude move toward the
 command's values at bounded rates, so any command can follow any other at any tick. Foot poses
-go through :class:`humanoid.kinematics.Kinematics` inverse kinematics to joint targets; the
+go through the legs' closed-form inverse kinematics (:class:`humanoid.leg_ik.LegIK`) to joint targets; the
 robot moves only through those targets.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from hfa.world import Motion
 from humanoid.kinematics import Kinematics
-from humanoid.urdf import LEG_JOINTS, NECK_JOINTS, SIDES, joint_names
+from humanoid.leg_ik import LegIK
+from humanoid.urdf import NECK_JOINTS, SIDES, joint_names
 
 
 @dataclass(frozen=True)
@@ -71,7 +73,7 @@ class Gait:
         self.hip_spacing_m = float(hip_spacing_m)
         self.params = params
         self.names = joint_names()
-        self._leg_joints = [f"{s}_{j}" for s in SIDES for j in LEG_JOINTS]
+        self._legs = {s: LegIK(kinematics, s) for s in SIDES}
         self._q_index = np.array([kinematics.joint_q_index(n) for n in self.names])
         self._roll_joints = [self.names.index(f"{s}_ankle_roll") for s in SIDES]
         self.motion = Motion.STOP
@@ -87,9 +89,7 @@ class Gait:
         self._heading_ref_rad: float | None = None
         self._heading_error_rad = 0.0
         self._omega, self._com_height_m = 0.0, 1.0
-        self._q = self.kinematics.configuration(self._fixed_joints())
-        for _ in range(5):
-            self._q = self._solve(self._q)
+        self._q = self._solve(self.kinematics.configuration(self._fixed_joints()))
         com_height_m = self.kinematics.centre_of_mass(self._q)[2] - self.kinematics.frame_pose(self._q, "l_sole")[0][2]
         self._com_height_m = float(com_height_m)
         self._omega = float(np.sqrt(9.81 / com_height_m))
@@ -136,13 +136,13 @@ class Gait:
             self.step_length_m = self._approach(self.step_length_m, goal_length, p.step_length_m, dt)
             self.turn_rad = self._approach(self.turn_rad, goal_turn, p.turn_step_rad, dt)
 
-    def _foot(self, leg_phase: float):
+    def _foot(self, leg_phase: float) -> tuple[float, float]:
         """Step coordinate in [-1, 1] and lift fraction of a foot whose swing starts at phase 0."""
         ground = (1.0 + self.params.double_support) / 2.0
         swing = 1.0 - ground
         if leg_phase < swing:
             u = leg_phase / swing
-            return -np.cos(np.pi * u), np.sin(np.pi * u)
+            return -math.cos(math.pi * u), math.sin(math.pi * u)
         return 1.0 - 2.0 * (leg_phase - swing) / ground, 0.0
 
     def _lateral_com_m(self) -> float:
@@ -157,29 +157,45 @@ class Gait:
         side = -1.0 if switch < 0.5 else 1.0
         t = (switch % 0.5) * 2.0 * p.step_period_s
         half = p.step_period_s / 2.0
-        return side * p.zmp_y_m * (1.0 - np.cosh(self._omega * (t - half)) / np.cosh(self._omega * half))
+        return side * p.zmp_y_m * (1.0 - math.cosh(self._omega * (t - half)) / math.cosh(self._omega * half))
 
-    def _targets(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    def _targets(self) -> dict[str, tuple[tuple[float, ...], tuple[tuple[float, ...], ...]]]:
+        """Each sole's pose in the torso frame: ``{side: (position, 3x3 rotation as rows)}``.
+
+        Plain floats: the gait runs 50 times a simulated second and NumPy's per-call overhead on
+        3-vectors cost more than the arithmetic.
+        """
         p = self.params
         com_y = self.amplitude * self._lateral_com_m()
-        lean = -np.arcsin(np.clip(com_y / self._com_height_m, -0.5, 0.5))
-        R_level_torso = _rot_x(lean) @ _rot_y(p.trunk_pitch_rad)
+        lean = -math.asin(min(max(com_y / self._com_height_m, -0.5), 0.5))
+        cl, sl = math.cos(lean), math.sin(lean)
+        cp, sp = math.cos(p.trunk_pitch_rad), math.sin(p.trunk_pitch_rad)
+        # R_torso_level = (R_x(lean) R_y(trunk pitch))^T, by rows.
+        m = ((cp, sl * sp, -cl * sp), (0.0, cl, sl), (sp, -sl * cp, cl * cp))
+        centre = self.hip_centre_m.tolist()
         targets = {}
         swing_start = {"l": 0.0, "r": 0.5}
         for s, sign in SIDES.items():
             step, lift = self._foot((self.phase - swing_start[s]) % 1.0)
             # The leg hangs from its hip in the leaning torso's sagittal plane down to the ground.
-            hip_y, hip_z = sign * self.hip_spacing_m / 2 * np.cos(lean), sign * self.hip_spacing_m / 2 * np.sin(lean)
-            leg = (p.height_m + hip_z) / np.cos(lean)
+            hip_y, hip_z = sign * self.hip_spacing_m / 2 * cl, sign * self.hip_spacing_m / 2 * sl
+            leg = (p.height_m + hip_z) / cl
             yaw = step * self.turn_rad / 2.0
-            neutral = np.array([p.foot_x_m, hip_y + leg * np.sin(lean), -p.height_m])
-            position = _rot_z(yaw) @ neutral + np.array([step * self.step_length_m / 2.0, 0.0, 0.0])
-            position[2] += lift * p.lift_m * self.amplitude
-            targets[f"{s}_sole"] = (self.hip_centre_m + R_level_torso.T @ position, R_level_torso.T @ _rot_z(yaw))
+            cy, sy = math.cos(yaw), math.sin(yaw)
+            nx, ny = p.foot_x_m, hip_y + leg * sl
+            level = (cy * nx - sy * ny + step * self.step_length_m / 2.0, sy * nx + cy * ny,
+                     -p.height_m + lift * p.lift_m * self.amplitude)
+            position = tuple(c + row[0] * level[0] + row[1] * level[1] + row[2] * level[2] for c, row in zip(centre, m))
+            rotation = tuple((row[0] * cy + row[1] * sy, row[1] * cy - row[0] * sy, row[2]) for row in m)
+            targets[s] = (position, rotation)
         return targets
 
     def _solve(self, q: np.ndarray) -> np.ndarray:
-        return self.kinematics.solve_ik(q, self._targets(), self._leg_joints, max_iterations=2, tolerance=1e-5)
+        q = q.copy()
+        for s, (position, rotation) in self._targets().items():
+            leg = self._legs[s]
+            q[leg.q_index] = leg.solve(position, rotation)
+        return q
 
     def tick(self, dt: float, gyro_rad_s=None, heading_rad: float | None = None) -> np.ndarray:
         """Advance the gait by ``dt`` seconds; joint targets in :func:`humanoid.urdf.joint_names` order.
@@ -208,23 +224,6 @@ class Gait:
     def trunk_pitch_rad(self) -> float:
         """Forward lean of the torso the gait assumes when standing."""
         return self.params.trunk_pitch_rad
-
-
-def _rot_y(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
-
-
-
-def _rot_x(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def _rot_z(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-
 
 
 __all__ = ["Gait", "GaitParams"]

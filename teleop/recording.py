@@ -41,6 +41,7 @@ STOP_PLAN = [
     Episode(seed=21, start=1, end_state="stop", time_limit_s=45.0),
     Episode(seed=22, start=3, test=True, end_state="stop", time_limit_s=45.0),
     Episode(seed=23, start=2, test=True, end_state="stop", time_limit_s=45.0),
+    Episode(seed=24, start=1, test=True, end_state="stop", time_limit_s=45.0),
 ]
 MAX_DEMO_S = 300.0
 """A shipped demonstration lasts at most five minutes of simulated time, as the paper's novices trained."""
