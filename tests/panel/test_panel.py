@@ -182,6 +182,8 @@ def test_humanoid_panel_shows_both_cameras(browser, tmp_path):
         page.keyboard.press("3")  # the hotkey of forwardL, the third state: directed while paused
         page.get_by_text("latest states: start → forwardL").wait_for()
         page.get_by_text(re.compile(r"left camera \(master, used\): sees the ball")).wait_for()
+        for close in page.locator(".mantine-Notification-closeButton").all():
+            close.click()  # the browser's "software WebGL" notice is not part of the panel
         out = ROOT / "docs" / "img" / "panel.png"
         out.parent.mkdir(parents=True, exist_ok=True)
         page.screenshot(path=str(out))
