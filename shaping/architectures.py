@@ -302,7 +302,7 @@ class Architecture:
         if self.is_switch(name):
             raise DescriptionError(f"act_alone: {name!r} is a switch; only basic modules act alone")
         self._acted = (name,)
-        action = self.modules[name].act(self.messages(name, sensors))
+        action = self.modules[name].act(self.messages(name, sensors), learning=name not in self.frozen)
         self._cover_if_stuck(name)
         return action
 
@@ -329,7 +329,7 @@ class Architecture:
                     bits, width = (bits << up) | self.split(child, actions[child])[1], width + up
                 messages = [encode_message(ENVIRONMENT_TAG, bits, payload_length=width,
                                            message_length=self.modules[name].message_length, tag_length=TAG_BITS)]
-            actions[name] = self.modules[name].act(messages)
+            actions[name] = self.modules[name].act(messages, learning=name not in self.frozen)
             self._cover_if_stuck(name)
         self._acted = self.order
         selected = {}

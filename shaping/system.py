@@ -251,6 +251,8 @@ class ClassifierSystem(BaseEstimator):
         self._uniforms: list[float] = []
         self._full = (1 << k) - 1
         self._payload_shift = k - self.tag_length
+        self._payload_mask = (1 << self._payload_shift) - 1
+        self._internal_head = self.internal_tag << self._payload_shift  # the tag of every posted internal message
         self._effector_shift = k - self.tag_length - self.effector_length
         self._bit_weights = (1 << np.arange(k - 1, -1, -1)).astype(np.int64)
         self._use_bid_factor = bool(self.bid_specificity_exponent)  # bids weighted by spec^beta
@@ -387,11 +389,13 @@ class ClassifierSystem(BaseEstimator):
 
     # ------------------------------------------------------------------ performance system
 
-    def act(self, messages: int | Sequence[int] | np.ndarray) -> int | None:
+    def act(self, messages: int | Sequence[int] | np.ndarray, *, learning: bool = True) -> int | None:
         """Perceive, match, resolve the conflict among effector classifiers and run the auction.
 
         Args:
             messages: The tagged environment messages of this cycle (MLENV), as ``k``-bit ints.
+            learning: False for a frozen cycle (L207): the cover detector, a rule-discovery
+                operator, does not run, so a frozen module's population does not change.
 
         Returns:
             The executed motor command (the ``effector_length`` bits after the tag), or None when
@@ -408,7 +412,7 @@ class ClassifierSystem(BaseEstimator):
         if active is not None and match_set.effector.size == 0:
             # inhibition must not leave the effectors without a proposal: weak classifiers stand in
             match_set, by_environment = self._match(message_list, None)
-        if not by_environment:  # no active classifier is matched by MLENV alone
+        if learning and not by_environment:  # no active classifier is matched by MLENV alone
             self.cover_detector(match_set)
         action, effector_winners = self.resolve_conflict(match_set)
         internal_winners = self.auction(match_set)
@@ -559,7 +563,7 @@ class ClassifierSystem(BaseEstimator):
         Returns:
             ``(action, reinforcement)``.
         """
-        action = self.act(messages)
+        action = self.act(messages, learning=learning)
         reinforcement = execute(action)
         self.learn(reinforcement if learning else None)
         return action, reinforcement
@@ -597,15 +601,24 @@ class ClassifierSystem(BaseEstimator):
             _kernels.scale(self.strength_, 1.0 - self.life_tax)
 
     def _post(self, internal_winners: np.ndarray, effector_winners: np.ndarray) -> tuple[list[int], list[list[int]], int]:
-        """The next cycle's MLI and MLEFF, each message kept once with the list of its posters."""
+        """The next cycle's MLI and MLEFF, each message kept once with the list of its posters.
+
+        An internal message carries ``internal_tag`` whatever its classifier's action tag says
+        (the tag tells environment messages from classifier-made ones, L361): an action whose
+        tag bits crossover or mutation turned into the environment tag cannot forge a sensor
+        message.
+        """
         values: list[int] = []
         posters: list[list[int]] = []
         for winners in (internal_winners, effector_winners):
+            messages = self.action_[winners]
+            if winners is internal_winners and winners.size:
+                messages = (messages & self._payload_mask) | self._internal_head
             if winners.size == 1 or (winners.size and winners is effector_winners and self._effector_shift == 0):
-                values.append(int(self.action_[winners[0]]))  # effector winners share the command: one message
+                values.append(int(messages[0]))  # effector winners share the command: one message
                 posters.append(winners.tolist())
             elif winners.size:
-                distinct, which = np.unique(self.action_[winners], return_inverse=True)
+                distinct, which = np.unique(messages, return_inverse=True)
                 values.extend(distinct.tolist())
                 posters.extend(winners[which == j].tolist() for j in range(distinct.size))
             if winners is internal_winners:

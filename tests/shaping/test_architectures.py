@@ -89,6 +89,20 @@ def test_frozen_modules_keep_their_strengths():
     assert arch.frozen == {"switch"}
 
 
+def test_frozen_modules_run_no_cover_detector():
+    arch = build(monolithic(CHASE))
+    lcs = arch.modules["global"]
+    lcs.reset(rules=_rules(lcs.n_classifiers, "11" + "#" * (lcs.message_length - 2), "10" + "0" * (lcs.message_length - 2)))
+    arch.freeze("global")
+    before = lcs.classifiers()
+    assert arch.act(dict.fromkeys(CE, 0)).command is None  # nothing matches a 00-tagged message
+    arch.learn({})
+    assert lcs.classifiers() == before and lcs.n_covered_ == 0
+    arch.unfreeze("global")
+    arch.act(dict.fromkeys(CE, 0))
+    assert lcs.n_covered_ == 1
+
+
 def test_description_round_trips_through_json():
     description = three_level_switch(CFE_BASIC, ("chase", "feed"))
     description["modules"][0]["frozen"] = True
@@ -125,10 +139,11 @@ def test_unknown_module_in_freeze_and_learn():
         arch.learn({"other": 1.0})
 
 
-@pytest.mark.parametrize("stimulus_response, posted", [(False, [0b0010]), (True, [])])
-def test_stimulus_response_modules_post_no_internal_messages(stimulus_response, posted):
+@pytest.mark.parametrize("stimulus_response, posted", [(False, [0b0110]), (True, [])])
+def test_no_internal_message_reads_as_the_switch_input(stimulus_response, posted):
     # A GA-made internal classifier whose action carries the environment tag 00 ("select chase, bit
-    # pattern 10") would be read next cycle as the switch's input; a stimulus-response module never posts it.
+    # pattern 10") posts its message with the internal tag 01, so it is never read as the switch's
+    # input 0010; a stimulus-response module posts nothing at all.
     arch = build(two_level_switch({"chase": CHASE, "escape": ESCAPE}), stimulus_response=stimulus_response,
                  lcs_params={"match_effector_messages": False})
     switch = arch.modules["switch"]
@@ -140,5 +155,5 @@ def test_stimulus_response_modules_post_no_internal_messages(stimulus_response, 
         selected.add(arch.act(dict.fromkeys(CE, 0)).selected["switch"])
         arch.learn({})
     assert switch.message_list_.messages[switch.message_list_.n_environment:] == posted
-    assert selected == ({"escape"} if stimulus_response else {"chase", "escape"})  # the spoofed input 10 selects chase
+    assert selected == {"escape"}  # input 0010 would select chase
     assert isinstance(switch, StimulusResponseLCS) == stimulus_response

@@ -79,6 +79,16 @@ def test_cover_detector_does_not_fire_when_the_environment_is_matched():
     assert lcs.n_covered_ == 0
 
 
+def test_a_frozen_cycle_runs_no_cover_detector():
+    rules = [("11####", "11####", "101010")] * 5  # nothing matches a 00-tagged message
+    lcs = ClassifierSystem(n_classifiers=5, ga_n_replaced=1, random_state=0).reset(rules=rules)
+    before = lcs.classifiers()
+    action, _ = lcs.step(0b000100, lambda command: 10.0, learning=False)
+    assert action is None and lcs.n_covered_ == 0 and lcs.classifiers() == before
+    lcs.step(0b000100, lambda command: 10.0)  # learning again: the cover detector answers the stimulus
+    assert lcs.n_covered_ == 1
+
+
 def test_cover_effector_creates_a_producer_of_a_missing_action():
     rules = [("00####", "00####", "101010")] * 5
     lcs = ClassifierSystem(n_classifiers=5, ga_n_replaced=1, cover_effector_probability=1.0,
