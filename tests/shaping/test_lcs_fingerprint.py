@@ -1,8 +1,9 @@
 """Fixed-seed runs reproduce, bit for bit, the results of the pure-Python/NumPy implementation.
 
-The digests were computed before the per-cycle work moved to compiled kernels
+The digests were first computed before the per-cycle work moved to compiled kernels
 (shaping/_kernels.py): any change of the random stream, of an operation's order or of a rounding shows up here. The
-experiments built on the classifier system rely on this.
+experiments built on the classifier system rely on this. Re-pinned once for an intended change (issue 6): internal
+messages are posted with the internal tag, and a frozen cycle (every 97th here) runs no cover detector.
 """
 
 import hashlib
@@ -14,17 +15,17 @@ from shaping import ClassifierSystem
 from shaping.chase import ChaseTrainer, ChaseWorld
 
 CONFIGS = {
-    "ics": ({}, "398cab98bb151c2f"),
+    "ics": ({}, "e3aee1c802707347"),
     "lcs0": ({"ga_trigger": "period", "mutespec_threshold": None, "inhibition_threshold": None},
-             "c5e8a9f54acdb8a6"),
-    "message_list_2": ({"message_list_length": 2}, "ee16d9ff204f7baa"),
-    "message_list_4": ({"message_list_length": 4}, "a80de17586cbdd65"),
-    "no_effector_messages": ({"match_effector_messages": False}, "497a5fbe49bdd783"),
-    "whole_reinforcement": ({"share_reinforcement": False}, "a53dccc915b82030"),
-    "specificity_bids": ({"bid_specificity_exponent": 1.5}, "902ae9f969f40993"),
+             "2d85dcaa1b3ca189"),
+    "message_list_2": ({"message_list_length": 2}, "1e090137a39d3c45"),
+    "message_list_4": ({"message_list_length": 4}, "7fb0080f4f0ea0f1"),
+    "no_effector_messages": ({"match_effector_messages": False}, "322014d47682c588"),
+    "whole_reinforcement": ({"share_reinforcement": False}, "82e1287b2d27ed1d"),
+    "specificity_bids": ({"bid_specificity_exponent": 1.5}, "0aaaa944b6213457"),
     "lcs0_list_3_specificity": ({"ga_trigger": "period", "ga_period": 200, "mutespec_threshold": None,
                                  "inhibition_threshold": None, "message_list_length": 3,
-                                 "bid_specificity_exponent": 0.5}, "72a54613b02ff58e"),
+                                 "bid_specificity_exponent": 0.5}, "1e4939e5e0c59ce1"),
 }
 
 
