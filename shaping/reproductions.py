@@ -28,12 +28,15 @@ from shaping.sessions import Session
 from shaping.trainers import ChaseEscapeTrainer, ChaseFeedEscapeTrainer, ChaseTrainer, SearchTrainer
 from shaping.worlds import ChaseEscapeWorld, ChaseFeedEscapeWorld, ChaseWorld, SearchWorld
 
-LCS_PARAMS = {"effector_fraction": 1.0, "match_effector_messages": False}
+LCS_PARAMS = {"effector_fraction": 1.0, "match_effector_messages": False, "life_tax": 0.0005}
 """ClassifierSystem settings of every architecture in these experiments, the same for all (see
-docs/shaping-reproduction.md): the notes' p_# = 0.33 and life tax 0.005 (the ClassifierSystem
-defaults); no internal classifiers, as S-R tasks need no internal messages (L290); and rules that
-read their input only, not last cycle's effector message (the switch architecture's rule lengths,
-L846 note 5, leave no room for tagging actions)."""
+docs/shaping-reproduction.md): the notes' p_# = 0.33 (the ClassifierSystem default); a life tax of
+0.0005, not the notes' 0.005 (the book's value is lost, "a small percentage", L86): with covering
+off in a frozen test, a test is only as good as the population's coverage at the freeze, and the
+higher tax makes the weakest classifiers those of situations not met for a few hundred cycles, so
+covers and GA offspring keep overwriting them; no internal classifiers, as S-R tasks need no
+internal messages (L290); and rules that read their input only, not last cycle's effector message
+(the switch architecture's rule lengths, L846 note 5, leave no room for tagging actions)."""
 ARCH_PARAMS = {"lcs_params": LCS_PARAMS, "stimulus_response": True}
 """Every module is a stimulus-response LCS: no classifier posts internal messages (the same rule
 lengths; see shaping.architectures.StimulusResponseLCS)."""
@@ -278,13 +281,18 @@ ICS_VARIANTS = {
     "LCS0+inhibition": {"ga_trigger": "period", "inhibition_threshold": 0.3},
 }
 BOOK_TABLE_4_4 = {"max_P": (0.85, 0.95), "cycles_to_0.67": (3112, 1797), "s_per_cycle": (0.75, 0.39)}
+ICS_LCS_PARAMS = {**LCS_PARAMS, "life_tax": 0.005}
+"""The ICS runs keep the notes' life tax (the ClassifierSystem default, as Table 4.2): they report
+learning-session figures, with no frozen test whose coverage a low tax protects, and with 0.0005
+the strength of the 300 initial classifiers is still draining away at 10,000 cycles, so the energy
+seldom settles (NGA 1,637 instead of about 300; docs/shaping-reproduction.md)."""
 
 
 def chase_lcs_trial(seed: int, *, variant: str, cycles: int) -> dict[str, Any]:
     """The Chase task (shaping.chase) learned by one LCS0/ICS variant, with timing and GA calls."""
     from shaping.chase import ChaseTrainer, ChaseWorld
     world, trainer = ChaseWorld(random_state=seed), ChaseTrainer()
-    lcs = StimulusResponseLCS.lcs0(**LCS_PARAMS, **ICS_VARIANTS[variant], random_state=seed).reset()
+    lcs = StimulusResponseLCS.lcs0(**ICS_LCS_PARAMS, **ICS_VARIANTS[variant], random_state=seed).reset()
     message = world.reset(seed=seed)
     correct = np.zeros(cycles, dtype=bool)
     start = time.perf_counter()
