@@ -611,17 +611,19 @@ class ClassifierSystem(BaseEstimator):
         values: list[int] = []
         posters: list[list[int]] = []
         for winners in (internal_winners, effector_winners):
-            messages = self.action_[winners]
-            if winners is internal_winners and winners.size:
-                messages = (messages & self._payload_mask) | self._internal_head
-            if winners.size == 1 or (winners.size and winners is effector_winners and self._effector_shift == 0):
-                values.append(int(messages[0]))  # effector winners share the command: one message
+            internal = winners is internal_winners
+            if winners.size == 1 or (winners.size and not internal and self._effector_shift == 0):
+                message = int(self.action_[winners[0]])  # effector winners share the command: one message
+                values.append((message & self._payload_mask) | self._internal_head if internal else message)
                 posters.append(winners.tolist())
             elif winners.size:
+                messages = self.action_[winners]
+                if internal:
+                    messages = (messages & self._payload_mask) | self._internal_head
                 distinct, which = np.unique(messages, return_inverse=True)
                 values.extend(distinct.tolist())
                 posters.extend(winners[which == j].tolist() for j in range(distinct.size))
-            if winners is internal_winners:
+            if internal:
                 n_internal = len(values)
         return values, posters, n_internal
 
