@@ -108,8 +108,8 @@ class Kinematics:
         ``targets`` maps a frame to a world (position, 3x3 rotation). Damped least squares on the
         stacked 6-D errors, with orientation errors weighted by ``orientation_weight`` (metres per
         radian), so a chain with fewer than six joints gets the closest weighted pose. Joint limits
-        are respected. Returns the new configuration. The gait calls it 50 times a simulated
-        second, so the arrays are filled in place rather than stacked.
+        are respected. Returns the new configuration. (The gait uses the closed-form
+        :class:`humanoid.leg_ik.LegIK`, which agrees with this to 0.4 mrad on its poses.)
         """
         pin = self._pin
         frame_ids, q_index, v_index, low, high, weights, damping_eye = self._ik_problem(
