@@ -81,55 +81,68 @@ def total(a: np.ndarray) -> float:
 
 
 @njit(cache=True)
+def _inhibition_bound(strength: np.ndarray, threshold: float) -> float:
+    """The ICS inhibition bound: threshold * mean Str (the mean as ``total(strength) / n``)."""
+    return threshold * total(strength) / strength.size
+
+
+@njit(cache=True)
 def active(strength: np.ndarray, threshold: float) -> np.ndarray:
     """ICS inhibition mask: Str >= threshold * mean Str (the mean as ``total(strength) / n``)."""
-    bound = threshold * total(strength) / strength.size
-    return strength >= bound
+    return strength >= _inhibition_bound(strength, threshold)
 
 
 @njit(cache=True)
 def match(messages: np.ndarray, n_environment: int, care: np.ndarray, value: np.ndarray,
-          is_effector: np.ndarray, active: np.ndarray):
+          is_effector: np.ndarray, active: np.ndarray, strength: np.ndarray, inhibit: bool,
+          threshold: float):
     """Match the active classifiers against the message list.
 
     Args:
         messages: The message list, MLENV first (``n_environment`` of them).
         care, value: Flat ``(2n,)`` condition masks and values, condition c of classifier i at c*n+i.
         active: Boolean mask of the classifiers that may match.
+        strength, inhibit, threshold: With ``inhibit``, a classifier must also pass ICS inhibition
+            (the test of :func:`active`, applied here to save a call and a mask per cycle).
 
     Returns:
-        ``(hits, effector, internal, by_environment)``: ``hits[j, c*n+i]`` iff message j matches
-        condition c of classifier i; the sorted indices of the matched effector and internal
-        classifiers (both conditions matched by some message, and active); whether some active
+        ``(hits, matched, n_effector, by_environment)``: ``hits[j, c*n+i]`` iff message j matches
+        condition c of classifier i; the sorted indices of the matched effector classifiers, then
+        those of the matched internal ones (both conditions matched by some message, and active),
+        and how many are effectors; whether some active
         classifier has both conditions matched by MLENV alone (else the cover detector runs).
     """
     n = is_effector.size
     hits = np.empty((messages.size, 2 * n), dtype=np.bool_)
+    seen = np.zeros(2 * n, dtype=np.bool_)  # condition c matched by some message so far
+    by_sensors = seen  # ... by some environment message (a copy once MLENV is done)
     for j in range(messages.size):
         m = messages[j]
         for c in range(2 * n):
-            hits[j, c] = m & care[c] == value[c]
+            hit = m & care[c] == value[c]
+            hits[j, c] = hit
+            seen[c] |= hit
+        if j + 1 == n_environment and j + 1 < messages.size:
+            by_sensors = seen.copy()
     effector = np.empty(n, dtype=np.int64)
     internal = np.empty(n, dtype=np.int64)
     n_effector = n_internal = 0
     by_environment = False
+    bound = _inhibition_bound(strength, threshold) if inhibit else 0.0
     for i in range(n):
-        if not active[i]:
+        if not (seen[i] and seen[n + i]) or not active[i] or (inhibit and not strength[i] >= bound):
             continue
-        first = second = False
-        for j in range(messages.size):
-            first |= hits[j, i]
-            second |= hits[j, n + i]
-            if j + 1 == n_environment and first and second:
-                by_environment = True
-        if first and second:
-            if is_effector[i]:
-                effector[n_effector] = i
-                n_effector += 1
-            else:
-                internal[n_internal] = i
-                n_internal += 1
-    return hits, effector[:n_effector], internal[:n_internal], by_environment
+        by_environment |= by_sensors[i] and by_sensors[n + i]
+        if is_effector[i]:
+            effector[n_effector] = i
+            n_effector += 1
+        else:
+            internal[n_internal] = i
+            n_internal += 1
+    matched = np.empty(n_effector + n_internal, dtype=np.int64)  # one array: one boxing, not two
+    matched[:n_effector] = effector[:n_effector]
+    matched[n_effector:] = internal[:n_internal]
+    return hits, matched, n_effector, by_environment
 
 
 @njit(cache=True)
@@ -220,6 +233,27 @@ def bucket_brigade(strength: np.ndarray, winners: np.ndarray, bid_factor: np.nda
             payment /= hi - lo
         for p in posters[lo:hi]:
             strength[p] += payment
+
+
+@njit(cache=True)
+def credit(strength: np.ndarray, effector_winners: np.ndarray, internal_winners: np.ndarray,
+           bid_factor: np.ndarray, bid_coefficient: float, use_bid_factor: bool, hits: np.ndarray,
+           n_environment: int, posters: np.ndarray, poster_starts: np.ndarray, reinforcement: float,
+           share: bool, statistics: np.ndarray, has_hash: np.ndarray, min_samples: int, record: bool,
+           tax_factor: float, taxed: bool) -> int:
+    """One cycle's credit in one call: :func:`bucket_brigade` (effector then internal winners),
+    :func:`reinforce` of the effector winners (``reinforcement`` split among them with ``share``)
+    and, with ``taxed``, the life tax :func:`scale`. Returns :func:`reinforce`'s count."""
+    winners = np.concatenate((effector_winners, internal_winners)) if internal_winners.size else effector_winners
+    bucket_brigade(strength, winners, bid_factor, bid_coefficient, use_bid_factor, hits, n_environment,
+                   posters, poster_starts)
+    n_varied = 0
+    if effector_winners.size:
+        reward = reinforcement / effector_winners.size if share else reinforcement
+        n_varied = reinforce(strength, effector_winners, reward, statistics, has_hash, min_samples, record)
+    if taxed:
+        scale(strength, tax_factor)
+    return n_varied
 
 
 @njit(cache=True)

@@ -407,9 +407,9 @@ class ClassifierSystem(BaseEstimator):
             raise MessageError(f"{type(self).__name__}.act: the previous cycle was not closed by learn()")
         posted, posters, n_internal = self._posted
         message_list = MessageList(self._environment_messages(messages), posted, posters, n_internal)
-        active = self.inhibition()
-        match_set, by_environment = self._match(message_list, active)
-        if active is not None and match_set.effector.size == 0:
+        inhibit = self.inhibition_threshold is not None  # inhibition() inside the match kernel
+        match_set, by_environment = self._match(message_list, None, inhibit)
+        if inhibit and match_set.effector.size == 0:
             # inhibition must not leave the effectors without a proposal: weak classifiers stand in
             match_set, by_environment = self._match(message_list, None)
         if learning and not by_environment:  # no active classifier is matched by MLENV alone
@@ -461,12 +461,18 @@ class ClassifierSystem(BaseEstimator):
         """
         return self._match(message_list, active)[0]
 
-    def _match(self, message_list: MessageList, active: np.ndarray | None) -> tuple[MatchSet, bool]:
-        """The match set and whether some active classifier is matched by MLENV alone."""
-        hits, effector, internal, by_environment = _kernels.match(
+    def _match(self, message_list: MessageList, active: np.ndarray | None,
+               inhibit: bool = False) -> tuple[MatchSet, bool]:
+        """The match set and whether some active classifier is matched by MLENV alone.
+
+        ``inhibit`` applies :meth:`inhibition` in the kernel (the same test as
+        :func:`shaping._kernels.active`, without a separate call).
+        """
+        hits, matched, n_effector, by_environment = _kernels.match(
             message_list.values, message_list.n_environment, self._care, self._value, self._is_effector,
-            self._everyone if active is None else active)
-        return MatchSet(message_list, hits, effector, internal), by_environment
+            self._everyone if active is None else active, self.strength_, inhibit,
+            self.inhibition_threshold if inhibit else 0.0)
+        return MatchSet(message_list, hits, matched[:n_effector], matched[n_effector:]), by_environment
 
     def _bids(self, classifiers: np.ndarray) -> np.ndarray:
         """bid(C) = c_bid * spec(C)^beta * max(Str(C), 0) (§2.6.2, proposed)."""
@@ -541,10 +547,15 @@ class ClassifierSystem(BaseEstimator):
             reinforcement = float(reinforcement)
             if not math.isfinite(reinforcement):
                 raise MessageError(f"learn: reinforcement must be finite, got {reinforcement}")
-            winners = np.concatenate((effector_winners, internal_winners)) if internal_winners.size else effector_winners
-            self.bucket_brigade(match_set, winners)
-            self.reinforce(reinforcement, effector_winners)
-            self.tax()
+            # bucket_brigade(match_set, effector + internal winners), reinforce(reinforcement,
+            # effector_winners) and tax() in one kernel call (the same kernels those methods use)
+            posters, starts = self._flat_posters(match_set.message_list)
+            self._n_varied += _kernels.credit(
+                self.strength_, effector_winners, internal_winners, self._bid_factor, self.bid_coefficient,
+                self._use_bid_factor, match_set.hits, match_set.message_list.n_environment, posters, starts,
+                reinforcement, self.share_reinforcement, self._reward_statistics, self._has_hash,
+                self.mutespec_min_samples, self.mutespec_threshold is not None, 1.0 - self.life_tax,
+                bool(self.life_tax))
         self._posted = self._post(internal_winners, effector_winners if self.match_effector_messages else _EMPTY)
         self.n_cycles_ += 1
         if reinforcement is not None:
@@ -575,12 +586,16 @@ class ClassifierSystem(BaseEstimator):
         share of a posted message is split among its posters, the share of an environment
         message is lost (§2.6.2, proposed).
         """
-        posters = match_set.message_list.posters
         _kernels.bucket_brigade(self.strength_, winners, self._bid_factor, self.bid_coefficient,
-                                self._use_bid_factor, match_set.hits,
-                                match_set.message_list.n_environment,
-                                np.fromiter(chain.from_iterable(posters), np.int64),
-                                np.fromiter(accumulate(map(len, posters), initial=0), np.int64))
+                                self._use_bid_factor, match_set.hits, match_set.message_list.n_environment,
+                                *self._flat_posters(match_set.message_list))
+
+    @staticmethod
+    def _flat_posters(message_list: MessageList) -> tuple[np.ndarray, np.ndarray]:
+        """The posters of every posted message in one array, and where each message's start."""
+        posters = message_list.posters
+        return (np.fromiter(chain.from_iterable(posters), np.int64),
+                np.fromiter(accumulate(map(len, posters), initial=0), np.int64))
 
     def reinforce(self, reinforcement: float, classifiers: np.ndarray) -> None:
         """Give the trainer's reinforcement to the classifiers whose messages selected the action.
