@@ -291,6 +291,44 @@ def reinforce(strength: np.ndarray, classifiers: np.ndarray, reward: float, stat
 
 
 @njit(cache=True)
+def _monotonic_push(values: np.ndarray, times: np.ndarray, ends: np.ndarray, value: float, t: int,
+                    expired: int, keep_higher: bool) -> int:
+    """Push ``(value, t)`` on a monotonic queue (a ring: ``ends`` = head, length) of the running
+    max (``keep_higher``) or min, dropping its head if its time is ``expired`` or older; returns
+    the time of the head, the first extremum (ties keep the older)."""
+    cap, head, length = values.size, ends[0], ends[1]
+    while length:
+        last = values[(head + length - 1) % cap]
+        if not (last < value if keep_higher else last > value):
+            break
+        length -= 1
+    values[(head + length) % cap], times[(head + length) % cap] = value, t
+    length += 1
+    if times[head] <= expired:
+        head, length = (head + 1) % cap, length - 1
+    ends[0], ends[1] = head, length
+    return times[head]
+
+
+@njit(cache=True)
+def energy_steady_state(strength: np.ndarray, window: int, values: np.ndarray, times: np.ndarray,
+                        state: np.ndarray) -> bool:
+    """Record the energy ``total(strength)`` and test the ICS steady state, in one call.
+
+    The running max and min of the last ``2 * window`` energies are monotonic queues (rows 0 and
+    1 of ``values``/``times``, ``2 * window + 2`` slots each); ``state`` holds the number of
+    energies recorded and each queue's head and length (all 0 to restart). The last ``window``
+    energies lie within [min, max] of the ``window`` before them iff the first maximum and the
+    first minimum of the ``2 * window`` both fall among the older half.
+    """
+    energy, t = total(strength), state[0]
+    state[0] = t + 1
+    high = _monotonic_push(values[0], times[0], state[1:3], energy, t, t - 2 * window, True)
+    low = _monotonic_push(values[1], times[1], state[3:5], energy, t, t - 2 * window, False)
+    return t + 1 >= 2 * window and high <= t - window and low <= t - window
+
+
+@njit(cache=True)
 def oscillator(ranked: np.ndarray, variance: np.ndarray):
     """``(index, value)`` of the first maximum of ``ranked`` and ``total(variance)``, for mutespec."""
     best = 0

@@ -21,7 +21,6 @@ mutespec's rewrite) stays NumPy and Python, as do all random draws.
 from __future__ import annotations
 
 import math
-from collections import deque
 from itertools import accumulate, chain
 from typing import Any, Callable, Sequence
 
@@ -660,30 +659,26 @@ class ClassifierSystem(BaseEstimator):
         """Record E_LCS(t) = sum of strengths and test the ICS steady state (L98-L102).
 
         Steady state: the last k energies all lie within [min, max] of the k energies before them
-        (k = ``energy_window``); the window restarts after every GA call.
+        (k = ``energy_window``); the window restarts after every GA call. One kernel call
+        (:func:`shaping._kernels.energy_steady_state`), equal to :func:`is_steady_state` on the
+        recorded energies.
         """
-        energy, t, window = _kernels.total(self.strength_), self._n_energies, self.energy_window
-        self._n_energies += 1
-        # Running max and min of the 2k window (monotonic queues of (energy, cycle), ties keep the
-        # older): the last k all lie within [min, max] of the k before them iff the window's
-        # first maximum and first minimum both fall among the older k; equals is_steady_state.
-        highs, lows = self._energy_highs, self._energy_lows
-        while highs and highs[-1][0] < energy:
-            highs.pop()
-        highs.append((energy, t))
-        while lows and lows[-1][0] > energy:
-            lows.pop()
-        lows.append((energy, t))
-        if highs[0][1] <= t - 2 * window:
-            highs.popleft()
-        if lows[0][1] <= t - 2 * window:
-            lows.popleft()
-        return t + 1 >= 2 * window and highs[0][1] <= t - window and lows[0][1] <= t - window
+        values, times, state = self._energy_window
+        if values.shape[1] < 2 * self.energy_window + 2:  # energy_window raised by set_params mid-run
+            order = [(state[1 + 2 * q] + np.arange(state[2 + 2 * q])) % values.shape[1] for q in (0, 1)]
+            self._restart_energy_window(n_energies=int(state[0]))
+            for q in (0, 1):
+                self._energy_window[0][q, : order[q].size] = values[q, order[q]]
+                self._energy_window[1][q, : order[q].size] = times[q, order[q]]
+                self._energy_window[2][2 + 2 * q] = order[q].size
+        return _kernels.energy_steady_state(self.strength_, self.energy_window, *self._energy_window)
 
-    def _restart_energy_window(self) -> None:
-        self._energy_highs: deque[tuple[float, int]] = deque()
-        self._energy_lows: deque[tuple[float, int]] = deque()
-        self._n_energies = 0
+    def _restart_energy_window(self, n_energies: int = 0) -> None:
+        """Empty queues of the running max and min of the energy (see the kernel), in rings of
+        ``2 * energy_window + 2`` slots, and ``n_energies`` recorded."""
+        slots = 2 * self.energy_window + 2
+        self._energy_window = (np.zeros((2, slots)), np.zeros((2, slots), dtype=np.int64),
+                               np.array([n_energies, 0, 0, 0, 0], dtype=np.int64))
 
     def ga(self) -> None:
         """The GA (L90-L95): the m strongest are mated at random, crossed at one point (Pc) and
