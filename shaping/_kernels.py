@@ -146,6 +146,19 @@ def match(messages: np.ndarray, n_environment: int, care: np.ndarray, value: np.
 
 
 @njit(cache=True)
+def missing_commands(is_effector: np.ndarray, effector_code: np.ndarray, strength: np.ndarray, inhibit: bool,
+                     threshold: float, n_commands: int) -> np.ndarray:
+    """The motor commands (ascending) that no effector classifier produces, counting with
+    ``inhibit`` only those that pass ICS inhibition (the test of :func:`active`)."""
+    produced = np.zeros(n_commands, dtype=np.bool_)
+    bound = _inhibition_bound(strength, threshold) if inhibit else 0.0
+    for i in range(is_effector.size):
+        if is_effector[i] and (not inhibit or strength[i] >= bound):
+            produced[effector_code[i]] = True
+    return np.flatnonzero(~produced)
+
+
+@njit(cache=True)
 def roulette(classifiers: np.ndarray, strength: np.ndarray, bid_factor: np.ndarray, bid_coefficient: float,
              use_bid_factor: bool, floor: float, uniform: float) -> int:
     """Position in ``classifiers`` drawn with probability proportional to max(weight, floor).
@@ -253,6 +266,25 @@ def credit(strength: np.ndarray, effector_winners: np.ndarray, internal_winners:
         n_varied = reinforce(strength, effector_winners, reward, statistics, has_hash, min_samples, record)
     if taxed:
         scale(strength, tax_factor)
+    return n_varied
+
+
+@njit(cache=True)
+def refresh(rows: np.ndarray, action: np.ndarray, care: np.ndarray, payload_shift: int, tag_mask: int,
+            effector_tag: int, effector_shift: int, code_mask: int, full: int, is_effector: np.ndarray,
+            effector_code: np.ndarray, has_hash: np.ndarray, statistics: np.ndarray) -> int:
+    """Recompute the caches of rewritten classifiers ``rows`` (effector or not, motor command, has
+    a ``#``) from their action and flat care masks, and clear their reward statistics. Returns how
+    many of them had two or more rewards (they leave the mean variance of mutespec)."""
+    n, n_varied = action.size, 0
+    for r in rows:
+        a = action[r]
+        is_effector[r] = (a >> payload_shift) & tag_mask == effector_tag
+        effector_code[r] = (a >> effector_shift) & code_mask
+        has_hash[r] = care[r] & care[r + n] != full
+        if statistics[0, r] >= 2.0:
+            n_varied += 1
+        statistics[:, r] = 0.0
     return n_varied
 
 

@@ -327,35 +327,22 @@ class ClassifierSystem(BaseEstimator):
 
     def _refresh(self, rows: np.ndarray) -> None:
         """Recompute the per-classifier caches of ``rows`` and clear their reward statistics."""
-        if rows.size <= 2:  # covers and mutespec: scalar updates beat NumPy's per-call overhead
-            self._refresh_few(rows.tolist())
+        self._n_varied -= _kernels.refresh(rows, self.action_, self._care, self._payload_shift,
+                                           (1 << self.tag_length) - 1, self.effector_tag, self._effector_shift,
+                                           (1 << self.effector_length) - 1, self._full, self._is_effector,
+                                           self._effector_code, self._has_hash, self._reward_statistics)
+        if not self.bid_specificity_exponent:
             return
-        action = self.action_[rows]
-        tag = (action >> self._payload_shift) & ((1 << self.tag_length) - 1)
-        self._is_effector[rows] = tag == self.effector_tag
-        self._effector_code[rows] = (action >> self._effector_shift) & ((1 << self.effector_length) - 1)
-        care = self.care_[:, rows]
-        self._has_hash[rows] = (care[0] & care[1]) != self._full
-        if self.bid_specificity_exponent:
+        if rows.size <= 2:  # covers and mutespec: Python floats beat NumPy's per-call overhead
+            n = self.n_classifiers
+            for r in rows.tolist():
+                specificity = (int(self._care[r]).bit_count() + int(self._care[r + n]).bit_count()) / (
+                    2 * self.message_length)
+                self._bid_factor[r] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
+        else:
+            care = self.care_[:, rows]
             specificity = (np.bitwise_count(care[0]) + np.bitwise_count(care[1])) / (2 * self.message_length)
             self._bid_factor[rows] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
-        self._n_varied -= int(np.count_nonzero(self._reward_count[rows] >= 2.0))
-        self._reward_statistics[:, rows] = 0.0
-
-    def _refresh_few(self, rows: list[int]) -> None:
-        tag_mask, code_mask, n = (1 << self.tag_length) - 1, (1 << self.effector_length) - 1, self.n_classifiers
-        for r in rows:
-            action = int(self.action_[r])
-            self._is_effector[r] = (action >> self._payload_shift) & tag_mask == self.effector_tag
-            self._effector_code[r] = (action >> self._effector_shift) & code_mask
-            care = int(self._care[r]), int(self._care[r + n])
-            self._has_hash[r] = care[0] & care[1] != self._full
-            if self.bid_specificity_exponent:
-                specificity = (care[0].bit_count() + care[1].bit_count()) / (2 * self.message_length)
-                self._bid_factor[r] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
-            if self._reward_count[r] >= 2.0:
-                self._n_varied -= 1
-            self._reward_statistics[:, r] = 0.0
 
     def _write(self, rows: np.ndarray, care: np.ndarray, value: np.ndarray, action: np.ndarray,
                strength: np.ndarray | float) -> None:
@@ -771,12 +758,10 @@ class ClassifierSystem(BaseEstimator):
         """
         if self._uniform() >= self.cover_effector_probability:
             return None
-        producers = self._is_effector
-        active = self.inhibition()
-        if active is not None:
-            producers = producers & active
-        n_commands = 1 << self.effector_length
-        missing = np.flatnonzero(np.bincount(self._effector_code[producers], minlength=n_commands) == 0)
+        inhibit = self.inhibition_threshold is not None  # producers pass inhibition()
+        missing = _kernels.missing_commands(self._is_effector, self._effector_code, self.strength_, inhibit,
+                                            self.inhibition_threshold if inhibit else 0.0,
+                                            1 << self.effector_length)
         if missing.size == 0:
             return None
         command = int(missing[self.rng_.integers(0, missing.size)])
@@ -814,11 +799,11 @@ class ClassifierSystem(BaseEstimator):
         with_one = value.copy()
         with_one[condition] |= 1 << bit
         strength = self.strength_
-        weakest = sorted(np.argpartition(strength, 2)[:3].tolist(), key=strength.__getitem__)
+        weakest = sorted(strength.argpartition(2)[:3].tolist(), key=strength.__getitem__)
         rows = np.array([r for r in weakest if r != parent][:2])
         self._write(rows, [[care[0]] * 2, [care[1]] * 2], [[value[0], with_one[0]], [value[1], with_one[1]]],
                     [int(self.action_[parent])] * 2, strength.item(parent))
-        self._refresh_few([parent])
+        self._refresh(np.array([parent]))
         self.n_mutespec_ += 1
         return parent
 
