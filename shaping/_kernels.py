@@ -289,6 +289,62 @@ def refresh(rows: np.ndarray, action: np.ndarray, care: np.ndarray, payload_shif
 
 
 @njit(cache=True)
+def write(rows: np.ndarray, new_care: np.ndarray, new_value: np.ndarray, new_action: np.ndarray,
+          new_strength: np.ndarray, value: np.ndarray, strength: np.ndarray, action: np.ndarray,
+          care: np.ndarray, payload_shift: int, tag_mask: int, effector_tag: int, effector_shift: int,
+          code_mask: int, full: int, is_effector: np.ndarray, effector_code: np.ndarray, has_hash: np.ndarray,
+          statistics: np.ndarray) -> int:
+    """Overwrite classifiers ``rows`` with ``(2, m)`` conditions (values kept where care is 1),
+    actions and strengths, then :func:`refresh` them; returns :func:`refresh`'s count."""
+    n = action.size
+    for j in range(rows.size):
+        r = rows[j]
+        for c in range(2):
+            care[c * n + r] = new_care[c, j]
+            value[c * n + r] = new_value[c, j] & new_care[c, j]
+        action[r] = new_action[j]
+        strength[r] = new_strength[j]
+    return refresh(rows, action, care, payload_shift, tag_mask, effector_tag, effector_shift, code_mask, full,
+                   is_effector, effector_code, has_hash, statistics)
+
+
+@njit(cache=True)
+def specialise(parent: int, uniform: float, rows: np.ndarray, length: int, value: np.ndarray,
+               strength: np.ndarray, action: np.ndarray, care: np.ndarray, payload_shift: int, tag_mask: int,
+               effector_tag: int, effector_shift: int, code_mask: int, full: int, is_effector: np.ndarray,
+               effector_code: np.ndarray, has_hash: np.ndarray, statistics: np.ndarray) -> int:
+    """Mutespec's rewrite: the ``#`` of ``parent`` at position ``int(uniform * number of #s)``
+    (condition 1 then 2, lowest bit first) becomes 0 in the offspring at ``rows[0]`` and 1 in the
+    one at ``rows[1]``, which :func:`write` gives the parent's action and strength; the parent's
+    reward statistics restart (:func:`refresh`). Returns the two calls' counts."""
+    n = action.size
+    n_hashes = 0
+    for c in range(2):
+        for b in range(length):
+            n_hashes += not (care[c * n + parent] >> b) & 1
+    chosen, k = int(uniform * n_hashes), 0
+    new_care = np.empty((2, 2), dtype=np.int64)
+    new_value = np.empty((2, 2), dtype=np.int64)
+    for c in range(2):
+        new_care[c, 0] = new_care[c, 1] = care[c * n + parent]
+        new_value[c, 0] = new_value[c, 1] = value[c * n + parent]
+        for b in range(length):
+            if not (care[c * n + parent] >> b) & 1:
+                if k == chosen:
+                    new_care[c, 0] |= 1 << b
+                    new_care[c, 1] |= 1 << b
+                    new_value[c, 1] |= 1 << b
+                k += 1
+    new_action = np.full(2, action[parent])
+    new_strength = np.full(2, strength[parent])
+    n_varied = write(rows, new_care, new_value, new_action, new_strength, value, strength, action, care,
+                     payload_shift, tag_mask, effector_tag, effector_shift, code_mask, full, is_effector,
+                     effector_code, has_hash, statistics)
+    return n_varied + refresh(np.full(1, parent), action, care, payload_shift, tag_mask, effector_tag,
+                              effector_shift, code_mask, full, is_effector, effector_code, has_hash, statistics)
+
+
+@njit(cache=True)
 def scale(strength: np.ndarray, factor: float) -> None:
     """``strength *= factor`` in place (the life tax), without NumPy's call overhead."""
     for i in range(strength.size):

@@ -327,10 +327,17 @@ class ClassifierSystem(BaseEstimator):
 
     def _refresh(self, rows: np.ndarray) -> None:
         """Recompute the per-classifier caches of ``rows`` and clear their reward statistics."""
-        self._n_varied -= _kernels.refresh(rows, self.action_, self._care, self._payload_shift,
-                                           (1 << self.tag_length) - 1, self.effector_tag, self._effector_shift,
-                                           (1 << self.effector_length) - 1, self._full, self._is_effector,
-                                           self._effector_code, self._has_hash, self._reward_statistics)
+        self._n_varied -= _kernels.refresh(rows, *self._cache_arguments())
+        self._refresh_bid_factors(rows)
+
+    def _cache_arguments(self) -> tuple:
+        """The arguments of :func:`shaping._kernels.refresh` after ``rows``."""
+        return (self.action_, self._care, self._payload_shift, (1 << self.tag_length) - 1, self.effector_tag,
+                self._effector_shift, (1 << self.effector_length) - 1, self._full, self._is_effector,
+                self._effector_code, self._has_hash, self._reward_statistics)
+
+    def _refresh_bid_factors(self, rows: np.ndarray) -> None:
+        """c_bid * spec^beta of rewritten ``rows`` (nothing to do when beta = 0)."""
         if not self.bid_specificity_exponent:
             return
         if rows.size <= 2:  # covers and mutespec: Python floats beat NumPy's per-call overhead
@@ -348,22 +355,16 @@ class ClassifierSystem(BaseEstimator):
                strength: np.ndarray | float) -> None:
         """Overwrite the classifiers at ``rows`` (the population size stays |CS|).
 
-        ``care`` and ``value`` are ``(2, len(rows))``; ``strength`` is one value or one per row.
+        ``care`` and ``value`` are int64 ``(2, len(rows))``; ``strength`` is one value or one per row.
         """
-        if rows.size <= 2:  # covers and mutespec: scalar stores beat NumPy's per-call overhead
-            n, per_row = self.n_classifiers, isinstance(strength, np.ndarray)
-            for j, r in enumerate(rows.tolist()):
-                for c in (0, 1):
-                    self._care[c * n + r] = care[c][j]
-                    self._value[c * n + r] = value[c][j] & care[c][j]
-                self.action_[r] = action[j]
-                self.strength_[r] = strength[j] if per_row else strength
-        else:
-            self.care_[:, rows] = care
-            self.value_[:, rows] = value & care
-            self.action_[rows] = action
-            self.strength_[rows] = strength
-        self._refresh(rows)
+        strength = strength if isinstance(strength, np.ndarray) else np.full(rows.size, float(strength))
+        self._n_varied -= _kernels.write(rows, care, value, action, strength, self._value, self.strength_,
+                                         *self._cache_arguments())
+        self._rewritten(rows)
+
+    def _rewritten(self, rows: np.ndarray) -> None:
+        """After :func:`shaping._kernels.write`: bid factors, and replaced classifiers leave the posters."""
+        self._refresh_bid_factors(rows)
         gone = set(rows.tolist())
         posters = self._posted[1]
         if any(gone.intersection(p) for p in posters):  # a replaced classifier can no longer be paid
@@ -790,20 +791,12 @@ class ClassifierSystem(BaseEstimator):
         parent, variance, total_variance = _kernels.oscillator(self._mutespec_var, self._reward_var)
         if variance <= 0.0 or variance < self.mutespec_threshold * total_variance / self._n_varied:
             return None
-        n = self.n_classifiers
-        care = [int(self._care[parent]), int(self._care[parent + n])]
-        value = [int(self._value[parent]), int(self._value[parent + n])]
-        hashes = [(c, b) for c in (0, 1) for b in range(self.message_length) if not (care[c] >> b) & 1]
-        condition, bit = hashes[int(self._uniform() * len(hashes))]
-        care[condition] |= 1 << bit
-        with_one = value.copy()
-        with_one[condition] |= 1 << bit
         strength = self.strength_
         weakest = sorted(strength.argpartition(2)[:3].tolist(), key=strength.__getitem__)
         rows = np.array([r for r in weakest if r != parent][:2])
-        self._write(rows, [[care[0]] * 2, [care[1]] * 2], [[value[0], with_one[0]], [value[1], with_one[1]]],
-                    [int(self.action_[parent])] * 2, strength.item(parent))
-        self._refresh(np.array([parent]))
+        self._n_varied -= _kernels.specialise(parent, self._uniform(), rows, self.message_length, self._value,
+                                              strength, *self._cache_arguments())
+        self._rewritten(rows)
         self.n_mutespec_ += 1
         return parent
 
