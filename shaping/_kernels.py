@@ -95,7 +95,7 @@ def active(strength: np.ndarray, threshold: float) -> np.ndarray:
 @njit(cache=True)
 def match(messages: np.ndarray, n_environment: int, care: np.ndarray, value: np.ndarray,
           is_effector: np.ndarray, active: np.ndarray, strength: np.ndarray, inhibit: bool,
-          threshold: float):
+          threshold: float, hits: np.ndarray):
     """Match the active classifiers against the message list.
 
     Args:
@@ -104,16 +104,17 @@ def match(messages: np.ndarray, n_environment: int, care: np.ndarray, value: np.
         active: Boolean mask of the classifiers that may match.
         strength, inhibit, threshold: With ``inhibit``, a classifier must also pass ICS inhibition
             (the test of :func:`active`, applied here to save a call and a mask per cycle).
+        hits: Filled with ``hits[j, c*n+i]`` = message j matches condition c of classifier i; a
+            ``(len(messages), 2n)`` bool array given by the caller (cheaper than returning one).
 
     Returns:
-        ``(hits, matched, n_effector, by_environment)``: ``hits[j, c*n+i]`` iff message j matches
-        condition c of classifier i; the sorted indices of the matched effector classifiers, then
-        those of the matched internal ones (both conditions matched by some message, and active),
-        and how many are effectors; whether some active
-        classifier has both conditions matched by MLENV alone (else the cover detector runs).
+        ``(matched, n_effector, by_environment)``: the sorted indices of the matched effector
+        classifiers, then those of the matched internal ones (both conditions matched by some
+        message, and active), in one array (one boxing, not two); how many are effectors; whether
+        some active classifier has both conditions matched by MLENV alone (else the cover
+        detector runs).
     """
     n = is_effector.size
-    hits = np.empty((messages.size, 2 * n), dtype=np.bool_)
     seen = np.zeros(2 * n, dtype=np.bool_)  # condition c matched by some message so far
     by_sensors = seen  # ... by some environment message (a copy once MLENV is done)
     for j in range(messages.size):
@@ -139,10 +140,10 @@ def match(messages: np.ndarray, n_environment: int, care: np.ndarray, value: np.
         else:
             internal[n_internal] = i
             n_internal += 1
-    matched = np.empty(n_effector + n_internal, dtype=np.int64)  # one array: one boxing, not two
+    matched = np.empty(n_effector + n_internal, dtype=np.int64)
     matched[:n_effector] = effector[:n_effector]
     matched[n_effector:] = internal[:n_internal]
-    return hits, matched, n_effector, by_environment
+    return matched, n_effector, by_environment
 
 
 @njit(cache=True)
@@ -206,14 +207,13 @@ def resolve(effector: np.ndarray, effector_code: np.ndarray, strength: np.ndarra
 
 @njit(cache=True)
 def bucket_brigade(strength: np.ndarray, winners: np.ndarray, bid_factor: np.ndarray, bid_coefficient: float,
-                   use_bid_factor: bool, hits: np.ndarray, n_environment: int, posters: np.ndarray,
-                   poster_starts: np.ndarray) -> None:
+                   use_bid_factor: bool, hits: np.ndarray, n_environment: int, posters: np.ndarray) -> None:
     """The (distinct) winners pay their bids to the posters of the messages that matched their
     conditions, in place on ``strength``.
 
     A bid is split equally among the messages matching a condition of its payer; a posted
-    message's share is split among its posters (``posters[poster_starts[j]:poster_starts[j+1]]``
-    for posted message j), an environment message's share is lost.
+    message's share is split among its posters (``posters[posters[j]:posters[j+1]]`` for posted
+    message j: the table starts with the offsets), an environment message's share is lost.
     """
     n = strength.size
     if winners.size == 0:
@@ -235,7 +235,7 @@ def bucket_brigade(strength: np.ndarray, winners: np.ndarray, bid_factor: np.nda
             n_matching += hits[j, w] or hits[j, n + w]
         bids[k] /= n_matching
     for j in range(n_environment, n_messages):
-        lo, hi = poster_starts[j - n_environment], poster_starts[j - n_environment + 1]
+        lo, hi = posters[j - n_environment], posters[j - n_environment + 1]
         if hi == lo:
             continue
         payment = 0.0
@@ -251,7 +251,7 @@ def bucket_brigade(strength: np.ndarray, winners: np.ndarray, bid_factor: np.nda
 @njit(cache=True)
 def credit(strength: np.ndarray, effector_winners: np.ndarray, internal_winners: np.ndarray,
            bid_factor: np.ndarray, bid_coefficient: float, use_bid_factor: bool, hits: np.ndarray,
-           n_environment: int, posters: np.ndarray, poster_starts: np.ndarray, reinforcement: float,
+           n_environment: int, posters: np.ndarray, reinforcement: float,
            share: bool, statistics: np.ndarray, has_hash: np.ndarray, min_samples: int, record: bool,
            tax_factor: float, taxed: bool) -> int:
     """One cycle's credit in one call: :func:`bucket_brigade` (effector then internal winners),
@@ -259,7 +259,7 @@ def credit(strength: np.ndarray, effector_winners: np.ndarray, internal_winners:
     and, with ``taxed``, the life tax :func:`scale`. Returns :func:`reinforce`'s count."""
     winners = np.concatenate((effector_winners, internal_winners)) if internal_winners.size else effector_winners
     bucket_brigade(strength, winners, bid_factor, bid_coefficient, use_bid_factor, hits, n_environment,
-                   posters, poster_starts)
+                   posters)
     n_varied = 0
     if effector_winners.size:
         reward = reinforcement / effector_winners.size if share else reinforcement

@@ -455,10 +455,11 @@ class ClassifierSystem(BaseEstimator):
         ``inhibit`` applies :meth:`inhibition` in the kernel (the same test as
         :func:`shaping._kernels.active`, without a separate call).
         """
-        hits, matched, n_effector, by_environment = _kernels.match(
+        hits = np.empty((len(message_list), 2 * self.n_classifiers), dtype=bool)
+        matched, n_effector, by_environment = _kernels.match(
             message_list.values, message_list.n_environment, self._care, self._value, self._is_effector,
             self._everyone if active is None else active, self.strength_, inhibit,
-            self.inhibition_threshold if inhibit else 0.0)
+            self.inhibition_threshold if inhibit else 0.0, hits)
         return MatchSet(message_list, hits, matched[:n_effector], matched[n_effector:]), by_environment
 
     def _bids(self, classifiers: np.ndarray) -> np.ndarray:
@@ -536,10 +537,10 @@ class ClassifierSystem(BaseEstimator):
                 raise MessageError(f"learn: reinforcement must be finite, got {reinforcement}")
             # bucket_brigade(match_set, effector + internal winners), reinforce(reinforcement,
             # effector_winners) and tax() in one kernel call (the same kernels those methods use)
-            posters, starts = self._flat_posters(match_set.message_list)
+            posters = self._poster_table(match_set.message_list)
             self._n_varied += _kernels.credit(
                 self.strength_, effector_winners, internal_winners, self._bid_factor, self.bid_coefficient,
-                self._use_bid_factor, match_set.hits, match_set.message_list.n_environment, posters, starts,
+                self._use_bid_factor, match_set.hits, match_set.message_list.n_environment, posters,
                 reinforcement, self.share_reinforcement, self._reward_statistics, self._has_hash,
                 self.mutespec_min_samples, self.mutespec_threshold is not None, 1.0 - self.life_tax,
                 bool(self.life_tax))
@@ -575,14 +576,15 @@ class ClassifierSystem(BaseEstimator):
         """
         _kernels.bucket_brigade(self.strength_, winners, self._bid_factor, self.bid_coefficient,
                                 self._use_bid_factor, match_set.hits, match_set.message_list.n_environment,
-                                *self._flat_posters(match_set.message_list))
+                                self._poster_table(match_set.message_list))
 
     @staticmethod
-    def _flat_posters(message_list: MessageList) -> tuple[np.ndarray, np.ndarray]:
-        """The posters of every posted message in one array, and where each message's start."""
+    def _poster_table(message_list: MessageList) -> np.ndarray:
+        """The posters of every posted message in one array, after the offsets where each
+        message's posters start and the last one ends."""
         posters = message_list.posters
-        return (np.fromiter(chain.from_iterable(posters), np.int64),
-                np.fromiter(accumulate(map(len, posters), initial=0), np.int64))
+        return np.array([*accumulate(map(len, posters), initial=len(posters) + 1), *chain.from_iterable(posters)],
+                        np.int64)
 
     def reinforce(self, reinforcement: float, classifiers: np.ndarray) -> None:
         """Give the trainer's reinforcement to the classifiers whose messages selected the action.
