@@ -12,10 +12,13 @@ is a parameter whose default is the notes' proposal (see ``docs/shaping.md``).
 
 The population is held as packed integers: each condition is a care mask and a value, each action
 an integer. The per-cycle procedures (inhibition, matching, conflict resolution, roulette, bucket
-brigade, reinforcement, energy, the mutespec test) are compiled kernels in
-:mod:`shaping._kernels`, one call each: NumPy calls cost ~1 us whatever the size, so the ~30
-tiny-array calls a cycle used to make cost more than its arithmetic. Rule discovery (GA, covers,
-mutespec's rewrite) stays NumPy and Python, as do all random draws.
+brigade, reinforcement, energy, the mutespec test and rewrite, every classifier rewrite) are
+compiled kernels in :mod:`shaping._kernels`: NumPy calls cost ~1 us whatever the size, so the ~30
+tiny-array calls a cycle used to make cost more than its arithmetic. A kernel call still costs
+~0.3 us plus ~0.5 us per array it returns, so a cycle makes few: matching applies inhibition, and
+:meth:`ClassifierSystem.learn` pays, reinforces and taxes in one call
+(:func:`shaping._kernels.credit`, built from the kernels the public methods call). The GA's
+breeding and the covers' new rules stay NumPy and Python, as do all random draws.
 """
 
 from __future__ import annotations
@@ -430,7 +433,8 @@ class ClassifierSystem(BaseEstimator):
         whose responders were all punished below the threshold is still answered (a proposal;
         without it such a stimulus can stay unanswered for good).
 
-        Returns None when inhibition is off (every classifier takes part).
+        Returns None when inhibition is off (every classifier takes part). :meth:`act` applies the
+        same test inside the match kernel rather than calling this.
         """
         if self.inhibition_threshold is None:
             return None
@@ -526,6 +530,10 @@ class ClassifierSystem(BaseEstimator):
             reinforcement: The trainer's reinforcement for the executed action (reward > 0,
                 punishment < 0). None means the module is frozen (L207): it posts its messages
                 and keeps performing, but no strength, tax or rule changes.
+
+        :meth:`bucket_brigade` (effector then internal winners), :meth:`reinforce` (effector
+        winners) and :meth:`tax` run as one kernel call, :func:`shaping._kernels.credit`, which
+        calls the kernels those methods call.
         """
         if self._pending is None:
             raise MessageError(f"{type(self).__name__}.learn: no cycle is open; call act() first")
@@ -787,6 +795,9 @@ class ClassifierSystem(BaseEstimator):
 
         Returns:
             The parent's index, or None when no classifier oscillates.
+
+        The rewrite (which ``#``, the two offspring, their caches) is one kernel call,
+        :func:`shaping._kernels.specialise`, which writes through :func:`shaping._kernels.write`.
         """
         if self.mutespec_threshold is None:
             return None
