@@ -21,7 +21,7 @@ import time
 import numpy as np
 
 from shaping import ClassifierSystem
-from shaping.chase import ChaseTrainer, ChaseWorld
+from shaping.chase import ChaseTask, RPChase
 
 N_CLASSIFIERS = 300
 WARMUP_CYCLES = 1000
@@ -46,7 +46,7 @@ def _rates(run_chunk, chunk: int) -> tuple[float, float]:
 
 
 def _shaping_cycles_per_s(lcs: ClassifierSystem, seed: int) -> tuple[float, float]:
-    world, trainer = ChaseWorld(random_state=seed), ChaseTrainer()
+    world, trainer = ChaseTask(random_state=seed), RPChase()
     lcs.set_params(random_state=seed).reset()
 
     def execute(command: int | None) -> float:
@@ -122,7 +122,7 @@ def _xcs_steps_per_s(seed: int, task: str) -> tuple[float, float]:
             return self.left > 0
 
     if task == "chase":
-        world, trainer = ChaseWorld(random_state=seed), ChaseTrainer()
+        world, trainer = ChaseTask(random_state=seed), RPChase()
         sense, execute = world.sense, lambda action: trainer.cycle(world, action)
     else:
         sr = _StimulusResponse(seed)

@@ -18,8 +18,8 @@ API:
   ``cover_detector``, ``resolve_conflict``, ``auction``, ``bucket_brigade``, ``reinforce``, ``tax``,
   ``energy_steady_state``, ``ga``, ``cover_effector``, ``mutespec``. :class:`MessageList` holds
   MLENV, MLI and MLEFF. After each ``act``: ``match_set_``, ``message_list_``, ``winners_``.
-- Worlds and trainers build on this interface: :mod:`shaping.chase` has the Chase environment
-  (``ChaseWorld.sense() -> message``, ``ChaseTrainer.cycle(world, action) -> reinforcement``);
+- Worlds and trainers build on this interface: :mod:`shaping.chase` has the Chase task for one LCS
+  (``ChaseTask.sense() -> message``, ``RPChase.cycle(task, action) -> reinforcement``);
   :mod:`shaping.experiments` reproduces Table 4.2 (``hfa shaping table-4.2``). Decisions on what
   the book leaves open, and measured figures, are in ``docs/shaping.md``.
 

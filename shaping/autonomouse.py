@@ -3,20 +3,19 @@
 Shared geometry of every AutonoMouse world (Robot Shaping L237-L264; notes
 ``robot-shaping-ch4_5.md`` §4). Coordinates are pixels, x to the right and y up, headings in
 radians counter-clockwise from +x; a bearing is the angle of an object from the heading, positive
-to the left. The book gives no wheelbase; the kinematics, eye regions and motor steps are those of
-:mod:`shaping.chase` (one wheel step of difference turns the mouse 45°).
+to the left. The book gives no wheelbase: one wheel step of difference turns the mouse 45°, so
+headings fall on the book's eight directions.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Sequence
+from typing import NamedTuple, Sequence
 
 import numpy as np
 
 from hfa.world import Motion
-from shaping.chase import AHEAD, LEFT, MOTOR_STEPS, NOT_SEEN, RIGHT, light_region
 
 ARENA_WIDTH_PX = 640.0
 ARENA_HEIGHT_PX = 480.0
@@ -27,6 +26,10 @@ MAX_SPEED_PX = 2 * STEP_PX
 TURN_PER_STEP_RAD = math.radians(45.0)
 """Heading change per step of difference between the wheels (chosen: one wheel alone turns 45°)."""
 
+NOT_SEEN, RIGHT, LEFT, AHEAD = 0b00, 0b01, 0b10, 0b11
+"""The two-bit codes of where an eye pair sees an object (L362)."""
+MOTOR_STEPS = (-1, 0, 1, 2)
+"""Steps per cycle of a wheel for its two-bit code 00, 01, 10, 11 (Fig. 4.2)."""
 WHEEL_STEPS = dict(enumerate(MOTOR_STEPS))
 """Fig. 4.2 motor code of one wheel: one step back, still, one step forward, two steps forward."""
 MOTOR_BITS = 4
@@ -42,9 +45,8 @@ step forward: 45° and a little way on)."""
 POSITION_NAMES = {NOT_SEEN: "none", RIGHT: "right", LEFT: "left", AHEAD: "ahead"}
 
 
-@dataclass(frozen=True)
-class Pose:
-    """Where the mouse is and where it faces."""
+class Pose(NamedTuple):
+    """Where the mouse is and where it faces (a named tuple: one is made every cycle)."""
 
     x_px: float
     y_px: float
@@ -65,9 +67,9 @@ def wheel_steps(command: int | None) -> tuple[int, int]:
 
 
 def move(pose: Pose, left_steps: int, right_steps: int) -> Pose:
-    """The pose after one cycle, by the differential drive of :meth:`shaping.chase.ChaseWorld.move`:
-    the heading turns 45° per step of wheel difference and the mouse rolls the mean wheel travel
-    along the mid-turn heading. The arena walls stop it."""
+    """The pose after one cycle of differential drive: the heading turns 45° per step of wheel
+    difference and the mouse rolls the mean wheel travel along the mid-turn heading. The arena
+    walls stop it."""
     turn = (right_steps - left_steps) * TURN_PER_STEP_RAD
     heading = pose.heading_rad + turn / 2
     distance = (left_steps + right_steps) / 2.0 * STEP_PX
@@ -85,8 +87,15 @@ def bearing(pose: Pose, point: tuple[float, float]) -> float:
     return math.remainder(math.atan2(point[1] - pose.y_px, point[0] - pose.x_px) - pose.heading_rad, math.tau)
 
 
-two_eye_code = light_region
-"""Two 180° eyes overlapping 90° ahead (L240): AHEAD, LEFT, RIGHT, or NOT_SEEN behind."""
+def two_eye_code(bearing_rad: float) -> int:
+    """Two 180° eyes overlapping by 90° ahead (L240-L242): AHEAD (|bearing| <= 45°, both eyes),
+    LEFT (45..135°), RIGHT (-135..-45°) or NOT_SEEN behind."""
+    b = math.remainder(bearing_rad, math.tau)
+    if abs(b) <= math.pi / 4:
+        return AHEAD
+    if abs(b) > 3 * math.pi / 4:
+        return NOT_SEEN
+    return LEFT if b > 0 else RIGHT
 
 
 def four_eye_code(angle_rad: float) -> int:

@@ -1,17 +1,13 @@
-"""The simulated AutonoMouse in the Chase environment of *Robot Shaping* Ch. 4 (§4.2), and its trainer.
+"""The Chase task of *Robot Shaping* §4.2 reduced to what one classifier system needs, for speed.
 
-A 640 x 480 pixel arena holds the mouse and a light that moves along a straight line at the
-mouse's top speed (2 steps of 3 px per cycle) and bounces off the walls, from a random start
-(L237, L264, L338). The mouse has two eyes of 180 degrees overlapping by 90 degrees ahead, which cut
-its surroundings into four regions coded on two bits: ``00`` not seen (behind), ``01`` right,
-``10`` left, ``11`` ahead (L240-L242, L362). Its motor message drives two wheels with two bits
-each: ``00`` one step back, ``01`` still, ``10`` one step forward, ``11`` two steps forward
-(Fig. 4.2). The wheel geometry is not in the book: a wheel base of 12/pi px makes a one-wheel step
-turn the mouse by 45 degrees, so headings fall on the book's eight directions (notes §4.1).
+It is the world of :class:`shaping.worlds.ChaseWorld` and the rule of
+:class:`shaping.trainers.ChaseTrainer` (both built from :mod:`shaping.autonomouse`), without the
+feature, geometry and move objects the architectures and the ``hfa`` world interface use: a
+cycle costs about 2 µs here against 15 µs there, and Table 4.2, the ICS experiments and
+``hfa bench shaping`` run hundreds of thousands of cycles through one LCS.
 
-The trainer RP-Chase rewards a move that does not increase the distance to the light and punishes
-one that does (L363). One cycle is sense -> act -> judge the move against the light's position ->
-the light moves.
+One cycle is sense -> act -> judge the move against the light where it is when the mouse moves
+(the "intention", L474) -> the light moves.
 """
 
 from __future__ import annotations
@@ -21,131 +17,70 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shaping import autonomouse as am
 from shaping.errors import ParameterError
 from shaping.messages import ENVIRONMENT_TAG, encode_message
-
-MOTOR_STEPS = (-1, 0, 1, 2)
-"""Steps per cycle of a wheel for its two-bit code 00, 01, 10, 11 (Fig. 4.2)."""
-
-NOT_SEEN, RIGHT, LEFT, AHEAD = 0b00, 0b01, 0b10, 0b11
-"""The two-bit codes of where an eye pair sees an object."""
+from shaping.trainers import not_farther
 
 
-def light_region(bearing_rad: float) -> int:
-    """The two-eye code of an object at ``bearing_rad`` from the heading (positive = to the left).
-
-    Each eye covers 180 degrees and they overlap by 90 degrees ahead, so the regions are: ahead
-    (|bearing| <= 45 deg, both eyes), left (45..135 deg), right (-135..-45 deg), behind (neither).
-    """
-    b = math.remainder(bearing_rad, math.tau)
-    if abs(b) <= math.pi / 4:
-        return AHEAD
-    if abs(b) > 3 * math.pi / 4:
-        return NOT_SEEN
-    return LEFT if b > 0 else RIGHT
-
-
-@dataclass
-class ChaseWorld:
-    """The Chase environment: the mouse, a bouncing light, eyes and two-wheel motors.
+class ChaseTask:
+    """The mouse and a light bouncing at the mouse's top speed in the 640 x 480 arena (L237, L264).
 
     Args:
-        width_px: Arena width (640, L237).
-        height_px: Arena height (480).
-        step_px: Length of one wheel step (3 px, L237).
-        light_speed_steps: Light speed in steps per cycle, equal to the mouse's top speed (2, L264).
-        wheel_base_px: Distance between the wheels; 12/pi px turns a one-wheel step by 45 degrees.
         message_length: Length k of the sensor message built by :meth:`sense` (tag + 2 light bits,
             right-padded with 0).
         random_state: Seed of the start positions, the mouse's heading and the light's direction.
+
+    Attributes:
+        pose: The mouse (:class:`shaping.autonomouse.Pose`).
+        light: The light (:class:`shaping.autonomouse.MovingObject`).
     """
 
-    width_px: float = 640.0
-    height_px: float = 480.0
-    step_px: float = 3.0
-    light_speed_steps: float = 2.0
-    wheel_base_px: float = 12.0 / math.pi
-    message_length: int = 6
-    random_state: int | np.random.Generator | None = None
-
-    def __post_init__(self) -> None:
-        for name in ("width_px", "height_px", "step_px", "wheel_base_px"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and value > 0 and math.isfinite(value)):
-                raise ParameterError(f"ChaseWorld: {name}={value!r} must be a positive number")
-        if not (isinstance(self.light_speed_steps, (int, float)) and self.light_speed_steps >= 0):
-            raise ParameterError(f"ChaseWorld: light_speed_steps={self.light_speed_steps!r} must be >= 0")
-        if not isinstance(self.message_length, int) or self.message_length < 4:
-            raise ParameterError(f"ChaseWorld: message_length={self.message_length!r} must be an int >= 4")
-        self._messages = [encode_message(ENVIRONMENT_TAG, code, payload_length=2, message_length=self.message_length)
+    def __init__(self, *, message_length: int = 6, random_state: int | np.random.Generator | None = None) -> None:
+        if not isinstance(message_length, int) or isinstance(message_length, bool) or message_length < 4:
+            raise ParameterError(f"ChaseTask: message_length={message_length!r} must be an int >= 4")
+        self.message_length = message_length
+        self.random_state = random_state
+        self._messages = [encode_message(ENVIRONMENT_TAG, code, payload_length=2, message_length=message_length)
                           for code in range(4)]
         self.reset()
 
     def reset(self, *, seed: int | None = None) -> int:
         """Random mouse pose and light position/direction; returns the first sensor message."""
         rng = np.random.default_rng(self.random_state if seed is None else seed)
-        self.mouse_x_px, self.mouse_y_px = float(rng.uniform(0, self.width_px)), float(rng.uniform(0, self.height_px))
-        self.heading_rad = float(rng.uniform(-math.pi, math.pi))
-        self.light_x_px, self.light_y_px = float(rng.uniform(0, self.width_px)), float(rng.uniform(0, self.height_px))
+        x, y = float(rng.uniform(0, am.ARENA_WIDTH_PX)), float(rng.uniform(0, am.ARENA_HEIGHT_PX))
+        self.pose = am.Pose(x, y, float(rng.uniform(-math.pi, math.pi)))
+        x, y = float(rng.uniform(0, am.ARENA_WIDTH_PX)), float(rng.uniform(0, am.ARENA_HEIGHT_PX))
         direction = float(rng.uniform(-math.pi, math.pi))
-        speed = self.light_speed_steps * self.step_px
-        self.light_vx_px, self.light_vy_px = speed * math.cos(direction), speed * math.sin(direction)
+        self.light = am.MovingObject(x, y, am.MAX_SPEED_PX * math.cos(direction), am.MAX_SPEED_PX * math.sin(direction))
         self.n_cycles = 0
         return self.sense()
 
     def light_distance_px(self) -> float:
-        """Distance from the mouse to the light."""
-        return math.hypot(self.light_x_px - self.mouse_x_px, self.light_y_px - self.mouse_y_px)
-
-    def light_code(self) -> int:
-        """Where the eyes see the light: NOT_SEEN, RIGHT, LEFT or AHEAD."""
-        bearing = math.atan2(self.light_y_px - self.mouse_y_px, self.light_x_px - self.mouse_x_px) - self.heading_rad
-        return light_region(bearing)
+        return am.distance(self.pose.xy, self.light.xy)
 
     def sense(self) -> int:
         """The tagged sensor message ``00 | light(2) | padding`` (Table 4.1: 2 bits for Chase)."""
-        return self._messages[self.light_code()]
+        return self._messages[am.two_eye_code(am.bearing(self.pose, self.light.xy))]
 
     def move(self, command: int | None) -> None:
-        """Drive the wheels by a 4-bit motor command (left wheel's two bits first); None = stay.
-
-        Differential drive: the heading turns by (right - left) * step / wheel base and the mouse
-        advances by the mean wheel travel along the mid-turn heading; walls stop it.
-        """
+        """Drive the wheels by a 4-bit motor command (Fig. 4.2); None = stay."""
         if command is None:
             return
         if not 0 <= command < 16:
-            raise ParameterError(f"ChaseWorld.move: command={command!r} must be a 4-bit motor code")
-        left, right = MOTOR_STEPS[command >> 2], MOTOR_STEPS[command & 0b11]
-        turn = (right - left) * self.step_px / self.wheel_base_px
-        heading = self.heading_rad + turn / 2
-        advance = (left + right) * self.step_px / 2
-        self.mouse_x_px = min(max(self.mouse_x_px + advance * math.cos(heading), 0.0), self.width_px)
-        self.mouse_y_px = min(max(self.mouse_y_px + advance * math.sin(heading), 0.0), self.height_px)
-        self.heading_rad = math.remainder(self.heading_rad + turn, math.tau)
+            raise ParameterError(f"ChaseTask.move: command={command!r} must be a 4-bit motor code")
+        self.pose = am.move(self.pose, *am.wheel_steps(command))
 
     def tick(self) -> None:
         """Move the light one cycle along its line, bouncing off the walls (L338)."""
-        x, y = self.light_x_px + self.light_vx_px, self.light_y_px + self.light_vy_px
-        if not 0.0 <= x <= self.width_px:
-            self.light_vx_px = -self.light_vx_px
-            x = -x if x < 0 else 2 * self.width_px - x
-        if not 0.0 <= y <= self.height_px:
-            self.light_vy_px = -self.light_vy_px
-            y = -y if y < 0 else 2 * self.height_px - y
-        self.light_x_px, self.light_y_px = x, y
+        self.light.advance()
         self.n_cycles += 1
 
 
 @dataclass(frozen=True)
-class ChaseTrainer:
-    """RP-Chase (L363): reward a move that does not increase the distance to the light, else punish.
-
-    The move is judged against the light where it is when the mouse moves (the light moves
-    afterwards), so a move is correct iff it heads less than 90 degrees away from the light: 3 of
-    the 8 directions, as in Fig. 4.10 (L390). Standing still is not a move and is punished;
-    judging over the whole cycle instead (light motion included) caps even a perfect chaser near
-    0.3, far from the book's 0.9 (see docs/shaping.md).
+class RPChase:
+    """RP-Chase (L363) on a :class:`ChaseTask`: reward a move that does not increase the distance
+    to the light, else punish. Standing still is not a move and is punished.
 
     Args:
         reward: Reinforcement of a correct move (+10, L465).
@@ -158,14 +93,12 @@ class ChaseTrainer:
 
     def judge(self, distance_before_px: float, distance_after_px: float, moved: bool) -> float:
         """The reinforcement of a move that changed the light distance from before to after."""
-        return self.reward if moved and distance_after_px <= distance_before_px else self.punishment
+        return self.reward if not_farther(distance_before_px, distance_after_px, moved) else self.punishment
 
-    def cycle(self, world: ChaseWorld, command: int | None) -> float:
-        """Execute ``command`` in ``world``, judge the move, then let the light move."""
-        before = world.light_distance_px()
-        x, y = world.mouse_x_px, world.mouse_y_px
-        world.move(command)
-        moved = world.mouse_x_px != x or world.mouse_y_px != y
-        reinforcement = self.judge(before, world.light_distance_px(), moved)
-        world.tick()
+    def cycle(self, task: ChaseTask, command: int | None) -> float:
+        """Execute ``command``, judge the move against the light held still, then let the light move."""
+        before, xy = task.light_distance_px(), task.pose.xy
+        task.move(command)
+        reinforcement = self.judge(before, task.light_distance_px(), task.pose.xy != xy)
+        task.tick()
         return reinforcement

@@ -14,7 +14,7 @@ from typing import Callable
 import numpy as np
 from scipy.stats import mannwhitneyu
 
-from shaping.chase import ChaseTrainer, ChaseWorld
+from shaping.chase import ChaseTask, RPChase
 from shaping.errors import ParameterError
 from shaping.system import ClassifierSystem
 
@@ -35,9 +35,9 @@ def chase_performance(*, seed: int, message_list_length: int = 1, punishment: fl
     scored by the same judgement as the others. ``params`` go to :class:`ClassifierSystem`.
     """
     lcs = ClassifierSystem(message_list_length=message_list_length, random_state=seed, **params).reset()
-    world = ChaseWorld(random_state=seed)
-    trainer = ChaseTrainer(punishment=punishment)
-    judge = ChaseTrainer()
+    world = ChaseTask(random_state=seed)
+    trainer = RPChase(punishment=punishment)
+    judge = RPChase()
 
     def learn(command: int | None) -> float:
         return trainer.cycle(world, command)
@@ -90,6 +90,6 @@ def table_4_2(*, n_runs: int = 20, seed: int = 0, message_list_lengths: tuple[in
 
 def random_policy_performance(*, seed: int = 0, n_cycles: int = 2000) -> float:
     """P of a mouse drawing motor commands uniformly: the chance level of Table 4.2."""
-    world, judge = ChaseWorld(random_state=seed), ChaseTrainer()
+    world, judge = ChaseTask(random_state=seed), RPChase()
     rng = np.random.default_rng(seed)
     return sum(judge.cycle(world, int(c)) > 0 for c in rng.integers(0, 16, size=n_cycles)) / n_cycles

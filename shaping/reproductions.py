@@ -23,6 +23,7 @@ import numpy as np
 from hfa.files import save_figure, write_atomic
 from hfa.runner import run_trials
 from shaping.architectures import Architecture, StimulusResponseLCS, distributed_input, monolithic, two_level_switch
+from shaping.chase import ChaseTask, RPChase
 from shaping.policies import SteadyStateMonitor, holistic, modular
 from shaping.sessions import Session
 from shaping.trainers import ChaseEscapeTrainer, ChaseFeedEscapeTrainer, ChaseTrainer, SearchTrainer
@@ -41,7 +42,7 @@ ARCH_PARAMS = {"lcs_params": LCS_PARAMS, "stimulus_response": True}
 """Every module is a stimulus-response LCS: no classifier posts internal messages (the same rule
 lengths; see shaping.architectures.StimulusResponseLCS)."""
 JUDGE = "intention"
-"""Moves are judged against where the objects are when the mouse moves (see shaping.chase)."""
+"""Moves are judged against where the objects are when the mouse moves (see shaping.chase.RPChase)."""
 CURVE_WINDOW = 250
 
 
@@ -290,8 +291,7 @@ seldom settles (NGA 1,637 instead of about 300; docs/shaping-reproduction.md).""
 
 def chase_lcs_trial(seed: int, *, variant: str, cycles: int) -> dict[str, Any]:
     """The Chase task (shaping.chase) learned by one LCS0/ICS variant, with timing and GA calls."""
-    from shaping.chase import ChaseTrainer, ChaseWorld
-    world, trainer = ChaseWorld(random_state=seed), ChaseTrainer()
+    world, trainer = ChaseTask(random_state=seed), RPChase()
     lcs = StimulusResponseLCS.lcs0(**ICS_LCS_PARAMS, **ICS_VARIANTS[variant], random_state=seed).reset()
     message = world.reset(seed=seed)
     correct = np.zeros(cycles, dtype=bool)

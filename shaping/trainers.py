@@ -29,6 +29,11 @@ class Judgement:
     correct: bool
 
 
+def not_farther(distance_before_px: float, distance_after_px: float, moved: bool) -> bool:
+    """RP-Chase's test (L363): the mouse moved and the target is not farther than before."""
+    return moved and distance_after_px <= distance_before_px + _EPS_PX
+
+
 def _gap(a: Geometry, target: tuple[float, float] | None) -> float:
     return am.distance(a.agent.xy, target)
 
@@ -119,7 +124,7 @@ class ReinforcementProgram:
         The mouse must also have moved: judged against a light held still (``"intention"``),
         standing still would otherwise always be rewarded.
         """
-        return not _still(before, seen) and _gap(seen, seen.light) <= _gap(before, before.light) + _EPS_PX
+        return not_farther(_gap(before, before.light), _gap(seen, seen.light), not _still(before, seen))
 
     def to_lair_and_wait(self, before: Geometry, seen: Geometry, move: Move) -> bool:
         """RP-Escape (L363): approach the lair while it is far, stay still once it is close."""
@@ -129,7 +134,7 @@ class ReinforcementProgram:
 
     def not_farther_from_food(self, before: Geometry, seen: Geometry, move: Move) -> bool:
         """Feed (inferred, notes §5.3): like RP-Chase, with the food in place of the light."""
-        return not _still(before, seen) and _gap(seen, seen.food) <= _gap(before, before.food) + _EPS_PX
+        return not_farther(_gap(before, before.food), _gap(seen, seen.food), not _still(before, seen))
 
     def farther_from_predator(self, before: Geometry, seen: Geometry, move: Move) -> bool:
         """Escape from a chasing predator (inferred, notes §5.3): reward iff the distance increases."""

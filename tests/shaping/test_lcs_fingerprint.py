@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from shaping import ClassifierSystem
-from shaping.chase import ChaseTrainer, ChaseWorld
+from shaping.chase import ChaseTask, RPChase
 
 CONFIGS = {
     "ics": ({}, "e3aee1c802707347"),
@@ -34,7 +34,7 @@ def fingerprint(params: dict, seed: int = 3, cycles: int = 2000) -> str:
     and cover/mutespec counts. Every 5th cycle adds a random second environment message, every
     97th is frozen, every 211th gets no reinforcement."""
     lcs = ClassifierSystem(random_state=seed, **params).reset()
-    world, trainer, extra = ChaseWorld(random_state=seed + 100), ChaseTrainer(), np.random.default_rng(seed + 7)
+    world, trainer, extra = ChaseTask(random_state=seed + 100), RPChase(), np.random.default_rng(seed + 7)
     commands = []
     for t in range(cycles):
         messages = world.sense()

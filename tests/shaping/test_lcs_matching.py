@@ -101,10 +101,10 @@ def test_effector_messages_are_matched_next_cycle_only_when_asked(feedback):
 def test_cached_matches_follow_rewritten_classifiers():
     """Covers and mutespec patch the cached per-message matches, the GA empties the cache: after a
     learning run every message must still match as the naive reference says."""
-    from shaping.chase import ChaseTrainer, ChaseWorld
+    from shaping.chase import ChaseTask, RPChase
 
     lcs = ClassifierSystem(n_classifiers=40, ga_n_replaced=4, energy_window=10, random_state=1).reset()
-    world, trainer = ChaseWorld(random_state=1), ChaseTrainer()
+    world, trainer = ChaseTask(random_state=1), RPChase()
     for _ in range(600):
         lcs.step([world.sense(), world.sense() ^ 0b000100], lambda a: trainer.cycle(world, a))
     assert lcs.n_mutespec_ > 0 and lcs.n_covered_ > 0 and lcs.ga_cycles_

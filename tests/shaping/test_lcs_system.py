@@ -7,7 +7,7 @@ import pytest
 from sklearn.base import clone
 
 from shaping import ClassifierSystem, MessageError, NotInitialised, ParameterError, encode_message
-from shaping.chase import ChaseTrainer, ChaseWorld
+from shaping.chase import ChaseTask, RPChase
 
 
 @pytest.mark.parametrize("name, value", [
@@ -62,7 +62,7 @@ def test_rules_must_fit_the_population():
 
 def chase_run(seed: int, n_learn: int, n_test: int, **params) -> tuple[np.ndarray, ClassifierSystem]:
     lcs = ClassifierSystem(random_state=seed, **params).reset()
-    world, trainer = ChaseWorld(random_state=seed), ChaseTrainer()
+    world, trainer = ChaseTask(random_state=seed), RPChase()
     rewarded = []
     for t in range(n_learn + n_test):
         _, r = lcs.step(world.sense(), lambda c: trainer.cycle(world, c), learning=t < n_learn)
