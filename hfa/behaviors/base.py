@@ -58,7 +58,11 @@ class Behavior:
         self.bindings = bindings
         self._done = self._failed = False
         self._running = True
-        self.on_start(world)
+        try:
+            self.on_start(world)
+        except BaseException:  # a start that fails leaves nothing running (e.g. an automaton's bad bindings)
+            self._running = False
+            raise
 
     def pulse(self, world: "World") -> None:
         """Progress the behaviour by one tick."""

@@ -288,8 +288,12 @@ def test_parameters_bound_through_two_levels():
 def test_running_with_an_unbound_parameter_is_refused():
     go = ScriptedBehaviour("go", parameters=("target",))
     fetch = commanded("fetch", {"go": State(go, {"target": "$thing"})}, parameters=("thing",))
+    world = world_for(fetch)
     with pytest.raises(UnboundParameter, match="thing"):
-        fetch.start(world_for(fetch))
+        fetch.start(world)
+    assert not fetch.running
+    with pytest.raises(Error, match="before it was started"):
+        fetch.pulse(world)
     loose = commanded("loose", {"go": ScriptedBehaviour("go", parameters=("target",))})
     with pytest.raises(UnboundParameter, match="target"):
         loose.start(world_for(loose))
