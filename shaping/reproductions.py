@@ -22,7 +22,8 @@ import numpy as np
 
 from hfa.files import save_figure, write_atomic
 from hfa.runner import run_trials
-from shaping.architectures import Architecture, StimulusResponseLCS, distributed_input, monolithic, two_level_switch
+from shaping.architectures import (Architecture, StimulusResponseLCS, distributed_input, monolithic, three_level_switch,
+                                  two_level_switch)
 from shaping.chase import ChaseTask, RPChase
 from shaping.policies import SteadyStateMonitor, holistic, modular
 from shaping.sessions import Session
@@ -179,30 +180,60 @@ def table_4_5(*, runs: int = 8, seed: int = 0, scale: float = 1.0, out_dir: Path
 # ---------------------------------------------------------------------- Chase/Feed/Escape (§4.4)
 
 CFE_GROUPS = [["light_eyes"], ["food_eyes"], ["predator_eyes"]]
+CFE_BASIC = {"chase": CFE_GROUPS[0], "feed": CFE_GROUPS[1], "escape": CFE_GROUPS[2]}
+"""The basic modules of every Chase/Feed/Escape switch architecture and the eyes each reads."""
 BOOK_CFE = {"monolithic": 0.72, "distributed-input": 0.86, "two-level-switch-modular": 0.84}
 CFE_CYCLES = 30000
 """Learning cycles of the monolithic conditions (the book: 80,000, L390, L398)."""
+CFE_BEHAVIOURS = ("chase", "feed", "escape", "global")
 
 
-def cfe_trial(seed: int, *, condition: str, cycles: int, test_cycles: int) -> dict[str, Any]:
+def cfe_architecture(description: Mapping[str, Any], *, n_classifiers: int, seed: int) -> Architecture:
+    """``description`` built for the Chase/Feed/Escape world with this module's settings."""
     world = ChaseFeedEscapeWorld()
-    common = dict(sensors=world.sensor_widths, motor_bits=world.motor_bits, random_state=seed, **ARCH_PARAMS)
-    if condition == "monolithic":
-        arch = Architecture(monolithic([g[0] for g in CFE_GROUPS]), n_classifiers=300, **common)
-        policy = holistic(arch, cycles)
-    elif condition == "distributed-input":
-        arch = Architecture(distributed_input(CFE_GROUPS), n_classifiers=300, **common)
-        policy = holistic(arch, cycles)
-    else:  # the book's phases 0-33k, 33k-48k, 48k+ (L408), each ended by the steady-state monitor
-        arch = Architecture(two_level_switch({"chase": CFE_GROUPS[0], "feed": CFE_GROUPS[1], "escape": CFE_GROUPS[2]}),
-                            n_classifiers=100, **common)
-        third = max(1, cycles // 6)
-        policy = modular(arch, basic_cycles=third, switch_cycles=third, final_cycles=third,
-                         until_steady=SteadyStateMonitor(window=max(1, third // 5), tolerance=0.01))
+    return Architecture(description, sensors=world.sensor_widths, motor_bits=world.motor_bits, n_classifiers=n_classifiers,
+                        random_state=seed, **ARCH_PARAMS)
+
+
+def cfe_modular(arch: Architecture, cycles: int, *, final: bool, three_phase: bool = False) -> tuple:
+    """Modular shaping of a Chase/Feed/Escape switch: each phase capped at ``cycles // 6`` (the
+    book's phases 0-33k, 33k-48k, 48k+ of the two-level switch, L408) and ended by the
+    steady-state monitor; ``final`` adds the phase where every module learns."""
+    third = max(1, cycles // 6)
+    return modular(arch, basic_cycles=third, switch_cycles=third, final_cycles=third if final else 0, three_phase=three_phase,
+                   until_steady=SteadyStateMonitor(window=max(1, third // 5), tolerance=0.01))
+
+
+def cfe_session(arch: Architecture, policy: tuple, *, seed: int, test_cycles: int) -> dict[str, Any]:
+    """Shape ``arch`` in the Chase/Feed/Escape world, then a frozen test session."""
     session = Session(ChaseFeedEscapeWorld, ChaseFeedEscapeTrainer(judge=JUDGE), arch, seed=seed).train(policy)
     tail = session.curve[-max(1, len(session.curve) // 6):]
     return {"test": session.test(test_cycles).performance(), "learning_tail": float(np.mean(tail)),
             "curve": windowed(session.curve, 4 * CURVE_WINDOW), "phases": session.phases}
+
+
+def cfe_summary(trials: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """Mean (and s.d.) test P per behaviour, P at the end of learning and learning cycles over runs."""
+    out: dict[str, Any] = {}
+    for key in CFE_BEHAVIOURS:
+        m, s = _mean_sd([t["test"].get(key) for t in trials])
+        out[key] = {"mean": m, "sd": s}
+    out["learning_tail"] = _mean_sd([t["learning_tail"] for t in trials])[0]
+    out["learning_cycles"] = statistics.fmean(sum(p["cycles"] for p in t["phases"]) for t in trials)
+    return out
+
+
+def cfe_trial(seed: int, *, condition: str, cycles: int, test_cycles: int) -> dict[str, Any]:
+    if condition == "monolithic":
+        arch = cfe_architecture(monolithic([g[0] for g in CFE_GROUPS]), n_classifiers=300, seed=seed)
+        policy = holistic(arch, cycles)
+    elif condition == "distributed-input":
+        arch = cfe_architecture(distributed_input(CFE_GROUPS), n_classifiers=300, seed=seed)
+        policy = holistic(arch, cycles)
+    else:
+        arch = cfe_architecture(two_level_switch(CFE_BASIC), n_classifiers=100, seed=seed)
+        policy = cfe_modular(arch, cycles, final=True)
+    return cfe_session(arch, policy, seed=seed, test_cycles=test_cycles)
 
 
 def cfe(*, runs: int = 4, seed: int = 0, scale: float = 1.0, out_dir: Path, progress: bool = True, n_jobs: int = -1) -> dict[str, Any]:
@@ -212,13 +243,10 @@ def cfe(*, runs: int = 4, seed: int = 0, scale: float = 1.0, out_dir: Path, prog
     for condition in BOOK_CFE:
         trials = run_trials(cfe_trial, runs, seed=seed, n_jobs=n_jobs, progress=progress, description=condition,
                             condition=condition, cycles=_cycles(CFE_CYCLES, scale), test_cycles=test_cycles)
-        r = {k: _mean_sd([t["test"].get(k) for t in trials]) for k in ("chase", "feed", "escape", "global")}
-        results[condition] = {k: {"mean": m, "sd": s} for k, (m, s) in r.items()}
-        results[condition]["learning_tail"] = _mean_sd([t["learning_tail"] for t in trials])[0]
-        results[condition]["learning_cycles"] = statistics.fmean(sum(p["cycles"] for p in t["phases"]) for t in trials)
+        r = results[condition] = cfe_summary(trials)
         curves[condition] = mean_curve([t["curve"] for t in trials])
-        rows.append([condition, results[condition]["learning_cycles"], r["chase"][0], r["feed"][0], r["escape"][0],
-                     r["global"][0], r["global"][1], results[condition]["learning_tail"], BOOK_CFE[condition]])
+        rows.append([condition, r["learning_cycles"], *(r[k]["mean"] for k in CFE_BEHAVIOURS), r["global"]["sd"],
+                     r["learning_tail"], BOOK_CFE[condition]])
     headers = ["architecture", "learning cycles", "chase", "feed", "escape", "global (test)", "sd", "global (end of learning)", "book global"]
     files = write_table(out_dir, "cfe", headers, rows, f"Test session of {test_cycles} cycles, mean over {runs} runs. "
                         "Book: global P after 80,000 cycles (L390, L398, L408).")
@@ -226,6 +254,81 @@ def cfe(*, runs: int = 4, seed: int = 0, scale: float = 1.0, out_dir: Path, prog
     g = {c: results[c]["global"]["mean"] for c in results}
     return {"experiment": "cfe", "runs": runs, "seed": seed, "scale": scale, "results": results,
             "ordering_as_book": bool(g["distributed-input"] > g["monolithic"]), "files": files}
+
+
+# ---------------------------------------------------------------------- three-level switches (§4.4.4)
+
+THREE_LEVEL_LOWER = {"natural": ("chase", "feed"), "unnatural": ("chase", "escape")}
+"""What SW1 selects between: natural (Fig. 3.4), unnatural with Feed and Escape swapped (Fig. 4.16)."""
+THREE_LEVEL_CONDITIONS = {
+    "natural-holistic": ("natural", "holistic"),
+    "natural-two-phase": ("natural", "two-phase"),
+    "natural-three-phase": ("natural", "three-phase"),
+    "unnatural-holistic": ("unnatural", "holistic"),
+    "unnatural-two-phase": ("unnatural", "two-phase"),
+    "unnatural-three-phase": ("unnatural", "three-phase"),
+    "two-level-holistic": ("two-level", "holistic"),
+}
+"""Condition -> (architecture, shaping policy); the two-level holistic switch is the reference of
+the book's "holistic about the same as two-level holistic" (L411)."""
+BOOK_THREE_LEVEL = {
+    "natural-holistic": "about the same as two-level holistic (L411, Fig. 4.14)",
+    "natural-two-phase": "very high (Fig. 4.15); slightly better than three-phase (L412-L415)",
+    "natural-three-phase": "slightly below two-phase: the switches cannot adapt to each other (L412, L415)",
+    "unnatural-holistic": "not reported",
+    "unnatural-two-phase": "low global P: SW2 cannot tell Chase from Escape (L415, L426, Fig. 4.17)",
+    "unnatural-three-phase": "low; two-phase again better (L426, Fig. 4.18)",
+    "two-level-holistic": "comparable to monolithic, 0.72 (L403, Fig. 4.12)",
+}
+"""The book's findings as text: Table 4.7's values are lost (L413-L414)."""
+
+
+def three_level_trial(seed: int, *, architecture: str, shaping: str, cycles: int, test_cycles: int) -> dict[str, Any]:
+    """One §4.4.4 run. Modular phases as the two-level modular switch's (``cfe_modular``) but no
+    all-learning phase, so the policies have the two and three phases they are named after;
+    holistic shaping gets the three-phase policy's cap, ``5 * (cycles // 6)``."""
+    if architecture == "two-level":
+        description = two_level_switch(CFE_BASIC)
+    else:
+        description = three_level_switch(CFE_BASIC, THREE_LEVEL_LOWER[architecture], name=f"{architecture}-three-level-switch")
+    arch = cfe_architecture(description, n_classifiers=100, seed=seed)
+    if shaping == "holistic":
+        policy = holistic(arch, 5 * max(1, cycles // 6))
+    else:
+        policy = cfe_modular(arch, cycles, final=False, three_phase=shaping == "three-phase")
+    return cfe_session(arch, policy, seed=seed, test_cycles=test_cycles)
+
+
+def three_level(*, runs: int = 4, seed: int = 0, scale: float = 1.0, out_dir: Path, progress: bool = True,
+                n_jobs: int = -1) -> dict[str, Any]:
+    """Chase/Feed/Escape with three-level switches, natural and unnatural, holistic and two- or
+    three-phase modular shaping (§4.4.4, Table 4.7, Figs. 4.14-4.18)."""
+    results, curves, rows = {}, {}, []
+    test_cycles = _cycles(1000, scale)
+    for condition, (architecture, shaping) in THREE_LEVEL_CONDITIONS.items():
+        trials = run_trials(three_level_trial, runs, seed=seed, n_jobs=n_jobs, progress=progress, description=condition,
+                            architecture=architecture, shaping=shaping, cycles=_cycles(CFE_CYCLES, scale), test_cycles=test_cycles)
+        r = results[condition] = cfe_summary(trials)
+        r["phases"] = {p["phase"]: statistics.fmean(t["phases"][i]["cycles"] for t in trials)
+                       for i, p in enumerate(trials[0]["phases"])}
+        curves[condition] = mean_curve([t["curve"] for t in trials])
+        rows.append([condition, r["learning_cycles"], *(r[k]["mean"] for k in CFE_BEHAVIOURS), r["global"]["sd"],
+                     r["learning_tail"], BOOK_THREE_LEVEL[condition]])
+    headers = ["condition", "learning cycles", "chase", "feed", "escape", "global (test)", "sd", "global (end of learning)", "book"]
+    files = write_table(out_dir, "three-level", headers, rows,
+                        f"Test session of {test_cycles} cycles, mean over {runs} runs; learning cycles: mean used, phases "
+                        "ended by the steady-state monitor. The book's Table 4.7 values are lost (L413-L414); it says "
+                        "two-phase modular shaping is slightly better than three-phase (L412-L415), holistic shaping "
+                        "about the same as the two-level holistic switch (L411), and the unnatural architecture "
+                        "performs worse (L415, L426).")
+    files["plot"] = plot_curves(out_dir / "three-level.png", curves, window=4 * CURVE_WINDOW,
+                                title="Chase/Feed/Escape, three-level switches (modular: phases in sequence)")
+    g = {c: results[c]["global"]["mean"] for c in results}
+    ordering = {"natural_two_phase_ge_three_phase": bool(g["natural-two-phase"] >= g["natural-three-phase"]),
+                "unnatural_two_phase_ge_three_phase": bool(g["unnatural-two-phase"] >= g["unnatural-three-phase"]),
+                "natural_two_phase_gt_unnatural_two_phase": bool(g["natural-two-phase"] > g["unnatural-two-phase"])}
+    return {"experiment": "three-level", "runs": runs, "seed": seed, "scale": scale, "results": results,
+            "ordering_as_book": ordering, "files": files}
 
 
 # ---------------------------------------------------------------------- sonar granularity (Table 5.1)
@@ -440,6 +543,7 @@ EXPERIMENTS: dict[str, Callable[..., dict[str, Any]]] = {
     "ics": ics,
     "table-4.5": table_4_5,
     "cfe": cfe,
+    "three-level": three_level,
     "table-5.1": table_5_1,
     "head-to-head": head_to_head,
 }

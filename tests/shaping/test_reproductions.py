@@ -2,12 +2,15 @@
 
 import json
 
+import numpy as np
 import pytest
 
 from shaping import cli
-from shaping.reproductions import EXPERIMENTS
+from shaping.architectures import three_level_switch
+from shaping.reproductions import (CFE_BASIC, EXPERIMENTS, THREE_LEVEL_CONDITIONS, cfe_architecture, cfe_modular,
+                                   cfe_session)
 
-SCALES = {"table-4.2": 0.05, "ics": 0.02, "table-4.5": 0.02, "cfe": 0.01, "table-5.1": 0.02, "head-to-head": 0.1}
+SCALES = {"table-4.2": 0.05, "ics": 0.02, "table-4.5": 0.02, "cfe": 0.01, "three-level": 0.02, "table-5.1": 0.02, "head-to-head": 0.1}
 
 
 @pytest.mark.parametrize("name", sorted(EXPERIMENTS))
@@ -39,3 +42,30 @@ def test_cli_refuses_bad_arguments(tmp_path, capsys):
     assert "--runs must be >= 1" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         cli.main(["run", "no-such-experiment"])
+
+
+def test_three_level_reports_every_condition_and_the_books_orderings(tmp_path):
+    figures = EXPERIMENTS["three-level"](runs=1, seed=0, scale=0.02, out_dir=tmp_path, progress=False, n_jobs=1)
+    assert set(figures["results"]) == set(THREE_LEVEL_CONDITIONS)
+    for condition, r in figures["results"].items():
+        assert {"chase", "feed", "escape", "global", "learning_cycles", "learning_tail", "phases"} <= set(r)
+        assert 0 <= r["global"]["mean"] <= 1 and r["learning_cycles"] == sum(r["phases"].values())
+    assert list(figures["results"]["natural-three-phase"]["phases"])[-2:] == ["switch-SW1", "switch-SW2"]
+    assert list(figures["results"]["unnatural-two-phase"]["phases"])[-1] == "switches"
+    assert set(figures["ordering_as_book"]) == {"natural_two_phase_ge_three_phase", "unnatural_two_phase_ge_three_phase",
+                                                "natural_two_phase_gt_unnatural_two_phase"}
+    assert all(isinstance(v, bool) for v in figures["ordering_as_book"].values())
+    assert (tmp_path / "three-level.png").exists() and "unnatural-two-phase" in (tmp_path / "three-level.md").read_text()
+
+
+def test_three_phase_policy_trains_sw1_before_sw2():
+    arch = cfe_architecture(three_level_switch(CFE_BASIC, ("chase", "feed")), n_classifiers=30, seed=1)
+    policy = cfe_modular(arch, 1200, final=False, three_phase=True)
+    assert [p.learning for p in policy] == [("chase", "feed", "escape"), ("SW1",), ("SW2",)]
+    strengths = [{n: m.strength_.copy() for n, m in arch.modules.items()}]
+    for phase in policy:  # one phase at a time, to look at the strengths in between
+        cfe_session(arch, (phase,), seed=1, test_cycles=1)
+        strengths.append({n: m.strength_.copy() for n, m in arch.modules.items()})
+    changed = [{n for n in arch.modules if not np.array_equal(after[n], before[n])}
+               for before, after in zip(strengths, strengths[1:])]
+    assert changed == [{"chase", "feed", "escape"}, {"SW1"}, {"SW2"}]
