@@ -129,18 +129,31 @@ TABLE_4_5_CYCLES = {"monolithic": 15000, "holistic-switch": 15000, "modular-swit
 """The book's learning cycles (per phase for the modular conditions, L377)."""
 
 
-def chase_escape_trial(seed: int, *, condition: str, cycles: int, test_cycles: int) -> dict[str, Any]:
-    """One Table 4.5 run: learn under ``condition`` then a frozen test session."""
-    world = ChaseEscapeWorld()
+def chase_escape_trial(seed: int, *, condition: str, cycles: int, test_cycles: int, credit: str = "chain",
+                       punishment: float = -15.0, judge: str = JUDGE, lcs_params: Mapping[str, Any] | None = None,
+                       world: type[ChaseEscapeWorld] = ChaseEscapeWorld, fields: Sequence[str] = ()) -> dict[str, Any]:
+    """One Table 4.5 run: learn under ``condition`` then a frozen test session.
+
+    The keywords after ``test_cycles`` change one setting for the ``holistic`` experiment:
+    holistic credit, the trainer's punishment and judge, classifier-system parameters, the world,
+    and for ``condition="basic-module"`` the fields that one module of 100 rules reads.
+    """
+    sensors, motor_bits = world().sensor_widths, world.motor_bits
+    params = {**ARCH_PARAMS, "lcs_params": {**LCS_PARAMS, **(lcs_params or {})}}
     if condition == "monolithic":
-        arch = Architecture(monolithic(list(world.sensor_widths)), sensors=world.sensor_widths, motor_bits=world.motor_bits,
-                            n_classifiers=300, random_state=seed, **ARCH_PARAMS)
+        arch = Architecture(monolithic(list(sensors)), sensors=sensors, motor_bits=motor_bits, n_classifiers=300,
+                            random_state=seed, **params)
+        policy = holistic(arch, cycles)
+    elif condition == "basic-module":
+        arch = Architecture(monolithic(list(fields)), sensors=sensors, motor_bits=motor_bits,
+                            n_classifiers=100, random_state=seed, **params)
         policy = holistic(arch, cycles)
     else:
-        arch = Architecture(two_level_switch({"chase": CHASE_FIELDS, "escape": ESCAPE_FIELDS}), sensors=world.sensor_widths,
-                            motor_bits=world.motor_bits, n_classifiers=100, random_state=seed, **ARCH_PARAMS)
-        policy = holistic(arch, cycles) if condition == "holistic-switch" else modular(arch, basic_cycles=cycles, switch_cycles=cycles)
-    session = Session(ChaseEscapeWorld, ChaseEscapeTrainer(judge=JUDGE), arch, seed=seed).train(policy)
+        arch = Architecture(two_level_switch({"chase": CHASE_FIELDS, "escape": ESCAPE_FIELDS}), sensors=sensors,
+                            motor_bits=motor_bits, n_classifiers=100, random_state=seed, **params)
+        policy = (holistic(arch, cycles, credit=credit) if condition == "holistic-switch"
+                  else modular(arch, basic_cycles=cycles, switch_cycles=cycles))
+    session = Session(world, ChaseEscapeTrainer(judge=judge, punishment=punishment), arch, seed=seed).train(policy)
     return {"test": session.test(test_cycles).performance(), "curve": windowed(session.curve, CURVE_WINDOW),
             "learning_tail": float(np.mean(session.curve[-test_cycles:])), "phases": session.phases}
 
@@ -175,6 +188,73 @@ def table_4_5(*, runs: int = 8, seed: int = 0, scale: float = 1.0, out_dir: Path
     ordering = g["modular-switch-long"] > g["holistic-switch"] > g["monolithic"] and g["modular-switch-short"] > g["monolithic"]
     return {"experiment": "table-4.5", "runs": runs, "seed": seed, "scale": scale, "results": results,
             "ordering_as_book": bool(ordering), "files": files}
+
+
+class PredatorFreeWorld(ChaseEscapeWorld):
+    """Chase/Escape with the predator kept away: the Chase goal alone, with every Chase/Escape sensor."""
+
+    def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None) -> None:
+        super().reset(seed=seed, options={"predator": False, **(options or {})})
+
+
+HOLISTIC_VARIANTS: dict[str, tuple[dict[str, Any], tuple[str, ...]]] = {
+    "as Table 4.5 (bid coefficient 0.1, credit to the chain)": ({}, tuple(TABLE_4_5_CYCLES)),
+    "3 x the learning cycles": ({"cycles_factor": 3}, ("holistic-switch",)),
+    "credit to every module": ({"credit": "all"}, ("holistic-switch",)),
+    "credit to every module, 3 x the cycles": ({"credit": "all", "cycles_factor": 3}, ("holistic-switch",)),
+    "punishment -30": ({"punishment": -30.0}, ("holistic-switch",)),
+    "judging the result": ({"judge": "result"}, ("holistic-switch",)),
+    "bid coefficient 0.05": ({"lcs_params": {"bid_coefficient": 0.05}}, tuple(TABLE_4_5_CYCLES)),
+    "bid coefficient 0.02": ({"lcs_params": {"bid_coefficient": 0.02}}, tuple(TABLE_4_5_CYCLES)),
+    "bid coefficient 0.01": ({"lcs_params": {"bid_coefficient": 0.01}}, ("holistic-switch",)),
+}
+"""Settings of the ``holistic`` experiment, each with the Table 4.5 conditions it is run on."""
+TRACKING_CYCLES = 5000
+TRACKING_MODULES = {"blind (reads only the predator bit, always 0)": ("predator_heard",),
+                    "sighted (reads the light)": tuple(CHASE_FIELDS)}
+
+
+def holistic_credit(*, runs: int = 8, seed: int = 0, scale: float = 1.0, out_dir: Path, progress: bool = True,
+                    n_jobs: int = -1) -> dict[str, Any]:
+    """Why the frozen holistic switch of Table 4.5 fails, measured (docs/shaping-reproduction.md).
+
+    First, how well a module does on the Chase goal without the sensor that matters: while
+    learning it can repeat whatever was just rewarded, frozen it cannot. Then the holistic switch
+    (and, where a setting changes every condition, the other Table 4.5 conditions) under each of
+    ``HOLISTIC_VARIANTS``: test P and P over the last learning cycles.
+    """
+    test_cycles = _cycles(1000, scale)
+    tracking, rows = {}, []
+    for label, fields in TRACKING_MODULES.items():
+        trials = run_trials(chase_escape_trial, runs, seed=seed, n_jobs=n_jobs, progress=progress, description=label,
+                            condition="basic-module", cycles=_cycles(TRACKING_CYCLES, scale), test_cycles=test_cycles,
+                            world=PredatorFreeWorld, fields=fields)
+        tracking[label] = {"test": _mean_sd([t["test"]["global"] for t in trials])[0],
+                           "learning_tail": _mean_sd([t["learning_tail"] for t in trials])[0]}
+        rows.append([f"one module on Chase, {label}", "-", _cycles(TRACKING_CYCLES, scale), tracking[label]["test"], None,
+                     tracking[label]["learning_tail"]])
+    variants = {}
+    for label, (setting, conditions) in HOLISTIC_VARIANTS.items():
+        setting = dict(setting)
+        factor = setting.pop("cycles_factor", 1)
+        variants[label] = {}
+        for condition in conditions:
+            cycles = _cycles(factor * TABLE_4_5_CYCLES[condition], scale)
+            trials = run_trials(chase_escape_trial, runs, seed=seed, n_jobs=n_jobs, progress=progress,
+                                description=f"{label}: {condition}", condition=condition, cycles=cycles,
+                                test_cycles=test_cycles, **setting)
+            mean, sd = _mean_sd([t["test"]["global"] for t in trials])
+            tail = _mean_sd([t["learning_tail"] for t in trials])[0]
+            variants[label][condition] = {"global": {"mean": mean, "sd": sd}, "learning_tail": tail}
+            rows.append([label, condition, sum(p["cycles"] for p in trials[0]["phases"]), mean, sd, tail])
+    headers = ["setting", "architecture", "learning cycles", "global (test)", "sd", "global, last learning cycles"]
+    files = write_table(out_dir, "holistic", headers, rows,
+                        f"Chase/Escape, test session of {test_cycles} cycles (learning off), mean over {runs} runs; the "
+                        f"last column is P over the last {test_cycles} learning cycles. Book: holistic switch 0.933, "
+                        "monolithic 0.784, modular long 0.984, short 0.931.")
+    g = {label: v["holistic-switch"]["global"]["mean"] for label, v in variants.items()}
+    return {"experiment": "holistic", "runs": runs, "seed": seed, "scale": scale, "tracking": tracking,
+            "variants": variants, "best_holistic_setting": max(g, key=g.get), "files": files}
 
 
 # ---------------------------------------------------------------------- Chase/Feed/Escape (§4.4)
@@ -542,6 +622,7 @@ EXPERIMENTS: dict[str, Callable[..., dict[str, Any]]] = {
     "table-4.2": table_4_2,
     "ics": ics,
     "table-4.5": table_4_5,
+    "holistic": holistic_credit,
     "cfe": cfe,
     "three-level": three_level,
     "table-5.1": table_5_1,

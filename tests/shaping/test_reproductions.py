@@ -7,10 +7,10 @@ import pytest
 
 from shaping import cli
 from shaping.architectures import three_level_switch
-from shaping.reproductions import (CFE_BASIC, EXPERIMENTS, THREE_LEVEL_CONDITIONS, cfe_architecture, cfe_modular,
-                                   cfe_session)
+from shaping.reproductions import (CFE_BASIC, CHASE_FIELDS, EXPERIMENTS, HOLISTIC_VARIANTS, THREE_LEVEL_CONDITIONS,
+                                   PredatorFreeWorld, cfe_architecture, cfe_modular, cfe_session, chase_escape_trial)
 
-SCALES = {"table-4.2": 0.05, "ics": 0.02, "table-4.5": 0.02, "cfe": 0.01, "three-level": 0.02, "table-5.1": 0.02, "head-to-head": 0.1}
+SCALES = {"table-4.2": 0.05, "ics": 0.02, "table-4.5": 0.02, "cfe": 0.01, "three-level": 0.02, "holistic": 0.02, "table-5.1": 0.02, "head-to-head": 0.1}
 
 
 @pytest.mark.parametrize("name", sorted(EXPERIMENTS))
@@ -69,3 +69,33 @@ def test_three_phase_policy_trains_sw1_before_sw2():
     changed = [{n for n in arch.modules if not np.array_equal(after[n], before[n])}
                for before, after in zip(strengths, strengths[1:])]
     assert changed == [{"chase", "feed", "escape"}, {"SW1"}, {"SW2"}]
+
+
+def test_a_blind_module_earns_rewards_while_learning_but_not_frozen():
+    """The diagnosis of the holistic switch (docs/shaping-reproduction.md): with no sensor that
+    matters a module still scores well above chance (about 0.40) while learning, by repeating
+    what was just rewarded, and loses it when frozen; a module that sees the light keeps it."""
+    def mean_p(fields, key):
+        trials = [chase_escape_trial(s, condition="basic-module", cycles=2000, test_cycles=500,
+                                     world=PredatorFreeWorld, fields=fields) for s in range(4)]
+        return np.mean([t["learning_tail"] if key == "learning" else t["test"]["global"] for t in trials])
+    blind = ("predator_heard",)
+    assert mean_p(blind, "learning") > 0.6
+    assert mean_p(blind, "test") < mean_p(blind, "learning") - 0.2
+    assert mean_p(tuple(CHASE_FIELDS), "test") > 0.9
+
+
+def test_every_holistic_setting_changes_the_run_and_the_predator_stays_away():
+    world = PredatorFreeWorld()
+    world.reset(seed=5)
+    assert not any(world.predator.advance() or world.predator.here for _ in range(2000))
+
+    def run(**setting):
+        r = chase_escape_trial(0, condition="holistic-switch", cycles=400, test_cycles=100, **setting)
+        return r["learning_tail"], r["test"]
+    base = run()
+    assert run() == base
+    for setting, _ in HOLISTIC_VARIANTS.values():
+        setting = {k: v for k, v in setting.items() if k != "cycles_factor"}
+        if setting:
+            assert run(**setting) != base, setting
