@@ -207,6 +207,10 @@ HOLISTIC_VARIANTS: dict[str, tuple[dict[str, Any], tuple[str, ...]]] = {
     "bid coefficient 0.05": ({"lcs_params": {"bid_coefficient": 0.05}}, tuple(TABLE_4_5_CYCLES)),
     "bid coefficient 0.02": ({"lcs_params": {"bid_coefficient": 0.02}}, tuple(TABLE_4_5_CYCLES)),
     "bid coefficient 0.01": ({"lcs_params": {"bid_coefficient": 0.01}}, ("holistic-switch",)),
+    "no mutespec": ({"lcs_params": {"mutespec_threshold": None}}, tuple(TABLE_4_5_CYCLES)),
+    "no inhibition": ({"lcs_params": {"inhibition_threshold": None}}, tuple(TABLE_4_5_CYCLES)),
+    "neither mutespec nor inhibition": ({"lcs_params": {"mutespec_threshold": None, "inhibition_threshold": None}},
+                                        tuple(TABLE_4_5_CYCLES)),
 }
 """Settings of the ``holistic`` experiment, each with the Table 4.5 conditions it is run on."""
 TRACKING_CYCLES = 5000
