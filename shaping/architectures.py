@@ -96,7 +96,9 @@ class Architecture:
 
     Raises:
         DescriptionError: On an unknown field, module or key, a module selected twice, a switch
-            child without upward bits, or a module the top switch does not reach.
+            child without upward bits, a child that sends as many bits upward as it receives (the
+            book's information-compression requirement, L190), or a module the top switch does
+            not reach.
     """
 
     def __init__(self, description: Mapping[str, Any], *, sensors: Mapping[str, int], motor_bits: int,
@@ -178,6 +180,15 @@ class Architecture:
                 if child in parents:
                     raise DescriptionError(f"module {child!r}: selected by both {parents[child]!r} and {name!r}")
                 parents[child] = name
+        for name, parent in parents.items():
+            spec = specs[name]
+            up = spec.get("upward_bits", 0)
+            received = (sum(self.sensors[f] for g in spec["inputs"] for f in g) if "inputs" in spec
+                        else sum(specs[c].get("upward_bits", 0) for c in spec["selects"]))
+            if up >= received:
+                raise DescriptionError(f"module {name!r}: sends {up} upward bits to {parent!r} from {received} input bits; "
+                                       "a lower module must send fewer bits than it receives (information compression, "
+                                       "L190, L211)")
         roots = [n for n in specs if n not in parents]
         if len(roots) != 1:
             raise DescriptionError(f"architecture: exactly one top module is needed, found {roots or 'none (a cycle)'}")

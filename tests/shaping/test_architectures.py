@@ -124,6 +124,12 @@ def test_description_round_trips_through_json():
     ({"modules": [{"name": "a", "inputs": [["light_far"]]}, {"name": "b", "inputs": [["light_far"]]}]}, "exactly one top module"),
     ({"modules": [{"name": "a", "inputs": [["light_far"]], "selects": ["a"]}]}, "exactly one of"),
     ({"modules": [{"name": "a", "inputs": [["light_far"]], "upward_bits": 1}]}, "top module sends no upward bits"),
+    ({"modules": [{"name": "a", "inputs": [["light_far"]], "upward_bits": 1},
+                  {"name": "b", "inputs": [["light_position"]], "upward_bits": 1}, {"name": "s", "selects": ["a", "b"]}]},
+     "module 'a': sends 1 upward bits to 's' from 1 input bits.*information compression"),
+    ({"modules": [{"name": "a", "inputs": [CHASE], "upward_bits": 1}, {"name": "b", "inputs": [ESCAPE], "upward_bits": 1},
+                  {"name": "s", "selects": ["a", "b"], "upward_bits": 2}, {"name": "c", "inputs": [CHASE], "upward_bits": 1},
+                  {"name": "t", "selects": ["s", "c"]}]}, "module 's': sends 2 upward bits to 't' from 2 input bits"),
 ])
 def test_bad_descriptions_are_refused_with_the_place(description, message):
     with pytest.raises(DescriptionError, match=message):
