@@ -152,13 +152,15 @@ def replay(demo: Mapping[str, Any], *, library: str | os.PathLike, save_name: st
     try:
         for i, phase in enumerate(demo["phases"]):
             begin = {k: phase[k] for k in BEGIN_FIELDS if k != "world"} | {"world": demo["world"]}
+            events = phase["events"]
             if save_name is not None and i == len(demo["phases"]) - 1:
                 begin["name"] = save_name
+                events = [e | {"name": save_name} if e["op"] == "save" else e for e in events]
             try:
                 session = Session.from_begin(begin, world=world, library=library)
                 if on_phase is not None:
                     on_phase(i, session)
-                for event in phase["events"]:
+                for event in events:
                     session.apply(event)
                 session.step(phase["end_tick"] - session.tick)
             except Error as exc:

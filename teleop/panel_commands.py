@@ -68,7 +68,7 @@ class Commands:
         self.session, self.blamed = session, []
         self.controls.resume.visible = False
         self.controls.set_states(session.state_names)
-        self.controls.save.label = f"Save {session.name!r} to the library"
+        self._show_name()
         self.controls.blame_md.visible = self.controls.accept_blame.visible = False
         self.world_changed = True
 
@@ -155,10 +155,15 @@ class Commands:
         self.speed = float(factor)
 
     # -- library -------------------------------------------------------------------------------
-    def _op_save(self) -> None:
-        self._session().save()
+    def _op_save(self, *, name: str | None = None) -> None:
+        self._session().save(name)
         self.library.refresh()
+        self._show_name()
         self.message = f"saved {self.session.name!r} to {self.library.path}"
+
+    def _show_name(self) -> None:
+        self.controls.save.label = f"Save {self.session.name!r} to the library"
+        self.controls.save_name.value = self.session.name
 
     def _op_delete(self, *, name: str) -> None:
         self.library.delete(name)

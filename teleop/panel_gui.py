@@ -75,6 +75,8 @@ class Controls:
     def _library(self) -> None:
         gui = self.gui
         self.save = self._button("Save to the library", "save", None)
+        self.save_name = gui.add_text("Save as (name)", "")
+        self._button("Save under this name", "save", None, name=lambda: self.save_name.value)
         self.entries = gui.add_dropdown("Automata", ["(empty)"])
         self._button("Load to test", "load", None, name=lambda: self.entries.value, purpose="test")
         self._button("Load to train further", "load", None, name=lambda: self.entries.value, purpose="train")

@@ -29,7 +29,7 @@ from collections import deque
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Sequence
 
-from hfa.automaton import Automaton
+from hfa.automaton import FLAGS, START, Automaton
 from hfa.behaviors.atomic import ATOMIC, make_atomic
 from hfa.features import Feature
 from hfa.learners.blame import blame as blame_examples
@@ -325,14 +325,30 @@ class Session:
                 self.automaton.fit()
             self._emit("forget", examples=[e.to_dict() for e in drop])
 
-    def save(self) -> None:
-        """Fit and save the automaton to the library (its unused states discarded)."""
+    def save(self, name: str | None = None) -> None:
+        """Fit and save the automaton to the library (its unused states discarded).
+
+        With ``name`` the automaton is saved under that name and the session goes on under it;
+        the library keeps what was saved under the old name. A save the library refuses (a name
+        that one of the automaton's own sub-automata has, say) leaves the name as it was.
+        """
         with self._lock:
             if self.library is None:
                 raise SessionError(f"cannot save {self.name!r}: the session has no library")
-            self.automaton.fit()
-            Library(self.library).save(self.automaton)
+            old = self.name
+            self._rename(old if name is None else name)
+            try:
+                self.automaton.fit()
+                Library(self.library).save(self.automaton)
+            except BaseException:
+                self.automaton.name = old
+                raise
             self._emit("save", name=self.name, library=str(self.library))
+
+    def _rename(self, name: str) -> None:
+        if not isinstance(name, str) or not name.strip() or name in (START, *FLAGS):
+            raise SessionError(f"cannot save {self.name!r} as {name!r}: not a valid automaton name")
+        self.automaton.name = name.strip()
 
     # -- the clock -------------------------------------------------------------------------------
     def step(self, n: int = 1) -> None:
@@ -388,8 +404,9 @@ class Session:
                 self.forget(record["examples"])
             elif op == "save":
                 if save:
-                    self.save()
+                    self.save(record["name"])
                 else:
+                    self._rename(record["name"])
                     self._emit("save", name=self.name, **({"library": record["library"]} if "library" in record else {}))
             else:
                 raise SessionError(f"cannot apply a record with op {op!r}")

@@ -136,6 +136,13 @@ def test_train_test_save_and_refuse_a_bad_library(browser, toy_panel, tmp_path):
     assert len(entry["examples"]) == 4
     assert set(entry["states"]) == {"left", "forwardR"}
     assert entry["trees"] is not None
+    # viser's label does not point at its input (the ids differ), so find the input beside it
+    page.locator("xpath=//label[text()='Save as (name)']/ancestor::div[contains(@class, 'mantine-Flex-root')][1]//input").fill(
+        "ball_servo_v2")
+    page.get_by_role("button", name="Save under this name").click()
+    page.get_by_text(re.compile("saved 'ball_servo_v2'")).wait_for()
+    page.get_by_role("button", name="Save 'ball_servo_v2' to the library").wait_for()
+    assert list(json.loads(toy_panel.library.read_text())["automata"]) == ["ball_servo", "ball_servo_v2"]
 
     bad = tmp_path / "bad.json"
     bad.write_text('{"format_version": 1, "automata": {"x": {"states": 3}}}')
@@ -143,7 +150,7 @@ def test_train_test_save_and_refuse_a_bad_library(browser, toy_panel, tmp_path):
         page.get_by_role("button", name="Upload library file").click()
     chooser.value.set_files(str(bad))
     page.get_by_text(re.compile(r"Upload refused: bad.json: automata.x: states: must be an object")).wait_for()
-    assert list(json.loads(toy_panel.library.read_text())["automata"]) == ["ball_servo"]
+    assert list(json.loads(toy_panel.library.read_text())["automata"]) == ["ball_servo", "ball_servo_v2"]
     page.close()
 
 

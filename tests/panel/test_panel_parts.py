@@ -117,6 +117,10 @@ def test_panel_loop_saves_loads_to_test_blames_and_deletes_through_the_queue(tmp
         assert cmd.session.state == "left" and len(cmd.session.automaton.examples) == 2
         panel.enqueue("save")
         _run_until(panel, lambda: "saved" in cmd.message)
+        panel.enqueue("save", name="ball_servo_2")
+        _run_until(panel, lambda: "saved 'ball_servo_2'" in cmd.message)
+        assert Library(tmp_path / "lib.json").names() == ["ball_servo", "ball_servo_2"]
+        assert panel.controls.save.label == "Save 'ball_servo_2' to the library" and panel.controls.save_name.value == "ball_servo_2"
         panel.enqueue("load", name="ball_servo", purpose="test")
         _run_until(panel, lambda: cmd.session.mode == "testing" and cmd.session.snapshot()["last_transition"] is not None)
         assert (tmp_path / "j.1.jsonl").exists() and (tmp_path / "j.jsonl").exists()  # the first journal is kept aside
@@ -124,7 +128,7 @@ def test_panel_loop_saves_loads_to_test_blames_and_deletes_through_the_queue(tmp
         _run_until(panel, lambda: cmd.paused)
         assert panel.controls.blame_md.visible and "Wrong: start → left" in panel.controls.blame_md.content
         panel.enqueue("delete", name="ball_servo")
-        _run_until(panel, lambda: Library(tmp_path / "lib.json").names() == [])
+        _run_until(panel, lambda: Library(tmp_path / "lib.json").names() == ["ball_servo_2"])
     finally:
         server.stop()
 

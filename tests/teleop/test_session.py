@@ -6,7 +6,9 @@ import threading
 import pytest
 
 from hfa.library import Library
+from hfa.errors import LibraryError
 from teleop import Session, SessionError
+from teleop.journal import Journal, resume
 from teleop.session import choices
 from teleop.clock import RealtimeClock
 from teleop.demonstrators import ExpertDemonstrator
@@ -111,6 +113,38 @@ def test_save_discards_unused_states_and_reopen_trains_further(session, library)
     again.save()
     assert len(Library(library).entry("servo")["examples"]) == 6
     assert sorted(Library(library).entry("servo")["states"]) == ["forwardL", "left", "right"]
+
+
+def test_save_under_a_new_name_keeps_the_old_entry_and_resume_replays_the_rename(session, library, tmp_path):
+    journal = tmp_path / "servo.jsonl"
+    session.subscribe(Journal(journal), past=True)
+    session.direct("forwardL")
+    session.step(20)
+    session.direct("left")
+    session.save()
+    session.step(20)
+    session.direct("forwardL")
+    session.save("servo_v2")
+    assert session.name == "servo_v2" and session.records[-1] == {**session.records[-1], "op": "save", "name": "servo_v2"}
+    old, new = Library(library).entry("servo"), Library(library).entry("servo_v2")
+    assert len(new["examples"]) > len(old["examples"]) == 4
+    again, _ = resume(journal, world=make_world(TOY), library=library)
+    assert again.name == "servo_v2" and again.automaton.examples.to_list() == session.automaton.examples.to_list()
+    again.close()
+    for bad in ("", "start", "done", 3):
+        with pytest.raises(SessionError, match="not a valid automaton name"):
+            session.save(bad)
+    assert session.name == "servo_v2"
+
+
+def test_a_save_the_library_refuses_keeps_the_name(session, library):
+    session.direct("forwardL")
+    session.save()
+    top = Session(make_world(TOY), name="top", states={"servo": {"automaton": "servo"}, "stop": "stop"}, library=library)
+    top.direct("servo")
+    with pytest.raises(LibraryError, match="recursion refused"):
+        top.save("servo")  # it would contain itself
+    assert top.name == "top" and Library(library).entry("servo")["states"].keys() == {"forwardL"}
 
 
 def test_bad_choices_are_refused_with_what_is_known(library):
