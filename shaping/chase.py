@@ -1,10 +1,11 @@
 """The Chase task of *Robot Shaping* §4.2 reduced to what one classifier system needs, for speed.
 
-It is the world of :class:`shaping.worlds.ChaseWorld` and the rule of
-:class:`shaping.trainers.ChaseTrainer` (both built from :mod:`shaping.autonomouse`), without the
-feature, geometry and move objects the architectures and the ``hfa`` world interface use: a
-cycle costs about 2 µs here against 15 µs there, and Table 4.2, the ICS experiments and
-``hfa bench shaping`` run hundreds of thousands of cycles through one LCS.
+It has the dynamics and eyes of :class:`shaping.worlds.ChaseWorld` (both from
+:mod:`shaping.autonomouse`) and the rule of :class:`shaping.trainers.ChaseTrainer`, with a start
+drawn its own way (the mouse anywhere in the arena) and without the feature, geometry and move
+objects the architectures and the ``hfa`` world interface use: a cycle costs 3.6 µs here against
+15 µs there, and Table 4.2, the ICS experiments and ``hfa bench shaping`` run hundreds of
+thousands of cycles through one LCS.
 
 One cycle is sense -> act -> judge the move against the light where it is when the mouse moves
 (the "intention", L474) -> the light moves.
@@ -57,6 +58,7 @@ class ChaseTask:
         return self.sense()
 
     def light_distance_px(self) -> float:
+        """Distance from the mouse to the light."""
         return am.distance(self.pose.xy, self.light.xy)
 
     def sense(self) -> int:

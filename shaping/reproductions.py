@@ -144,6 +144,8 @@ def chase_escape_trial(seed: int, *, condition: str, cycles: int, test_cycles: i
         arch = Architecture(monolithic(list(sensors)), sensors=sensors, motor_bits=motor_bits, n_classifiers=300,
                             random_state=seed, **params)
         policy = holistic(arch, cycles)
+    elif condition not in ("basic-module", *TABLE_4_5_CYCLES):
+        raise ValueError(f"chase_escape_trial: condition={condition!r} must be 'basic-module' or one of {list(TABLE_4_5_CYCLES)}")
     elif condition == "basic-module":
         arch = Architecture(monolithic(list(fields)), sensors=sensors, motor_bits=motor_bits,
                             n_classifiers=100, random_state=seed, **params)
@@ -194,7 +196,8 @@ class PredatorFreeWorld(ChaseEscapeWorld):
     """Chase/Escape with the predator kept away: the Chase goal alone, with every Chase/Escape sensor."""
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None) -> None:
-        super().reset(seed=seed, options={"predator": False, **(options or {})})
+        """A seeded start as in Chase/Escape, with the predator absent whatever ``options`` say."""
+        super().reset(seed=seed, options={**(options or {}), "predator": False})
 
 
 HOLISTIC_VARIANTS: dict[str, tuple[dict[str, Any], tuple[str, ...]]] = {
@@ -371,6 +374,9 @@ def three_level_trial(seed: int, *, architecture: str, shaping: str, cycles: int
     """One §4.4.4 run. Modular phases as the two-level modular switch's (``cfe_modular``) but no
     all-learning phase, so the policies have the two and three phases they are named after;
     holistic shaping gets the three-phase policy's cap, ``5 * (cycles // 6)``."""
+    if architecture not in ("two-level", *THREE_LEVEL_LOWER) or shaping not in ("holistic", "two-phase", "three-phase"):
+        raise ValueError(f"three_level_trial: architecture={architecture!r} must be 'two-level' or one of "
+                         f"{list(THREE_LEVEL_LOWER)}, shaping={shaping!r} one of 'holistic', 'two-phase', 'three-phase'")
     if architecture == "two-level":
         description = two_level_switch(CFE_BASIC)
     else:

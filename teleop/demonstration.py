@@ -22,7 +22,7 @@ from hfa.files import loads_strict, write_atomic
 from hfa.world import World
 from teleop import worlds
 from teleop.errors import DemoError, Error
-from teleop.events import BEGIN_FIELDS, check_begin, check_event, examples_digest, state_names
+from teleop.events import BEGIN_FIELDS, check_begin, check_event, check_name, examples_digest, state_names
 from teleop.session import Session
 
 FORMAT = "hfa-demo"
@@ -146,6 +146,8 @@ def replay(demo: Mapping[str, Any], *, library: str | os.PathLike, save_name: st
     Returns one summary per phase: name, number of examples, whether they equal the recorded ones.
     """
     demo = check(demo, "<demonstration>")
+    if save_name is not None:
+        check_name(save_name, "save_name")
     own = world is None
     world = worlds.make_world(demo["world"]) if own else world
     out = []

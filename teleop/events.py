@@ -91,6 +91,14 @@ def state_names(begin: Mapping[str, Any]) -> tuple[str, ...]:
     return (START, *begin["states"], *FLAGS)
 
 
+def check_name(name: Any, where: str) -> str:
+    """An automaton name a session may save under: a non-empty string without surrounding
+    spaces that is not a reserved state name; ValueError names the place and the value."""
+    if not isinstance(name, str) or not name or name != name.strip() or name in (START, *FLAGS):
+        raise ValueError(f"{where}: {name!r} is not a valid automaton name")
+    return name
+
+
 def check_begin(begin: Any, where: str) -> dict[str, Any]:
     """Validate a ``begin`` record (how to rebuild a session); ValueError names the field and value."""
     if not isinstance(begin, Mapping):
@@ -99,9 +107,7 @@ def check_begin(begin: Any, where: str) -> dict[str, Any]:
     unknown = set(begin) - set(BEGIN_FIELDS) - {"op", "seq", "library", "format", "format_version"}
     if missing or unknown:
         raise ValueError(f"{where}: missing fields {missing}, unknown fields {sorted(unknown)}")
-    name = begin["name"]
-    if not isinstance(name, str) or not name or name in (START, *FLAGS):
-        raise ValueError(f"{where}.name: {name!r} is not a valid automaton name")
+    check_name(begin["name"], f"{where}.name")
     states = begin["states"]
     if not isinstance(states, Mapping) or not states:
         raise ValueError(f"{where}.states: must be a non-empty object of state name -> behaviour")
@@ -165,6 +171,5 @@ def check_event(event: Any, where: str, states: tuple[str, ...], after_tick: int
     elif op == "forget":
         _examples(event["examples"], f"{where}.examples", states)
     elif op == "save":
-        if not isinstance(event["name"], str) or not event["name"]:
-            raise ValueError(f"{where}.name: {event['name']!r} is not an automaton name")
+        check_name(event["name"], f"{where}.name")
     return dict(event)

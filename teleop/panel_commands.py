@@ -156,7 +156,7 @@ class Commands:
 
     # -- library -------------------------------------------------------------------------------
     def _op_save(self, *, name: str | None = None) -> None:
-        self._session().save(name)
+        self._session().save(None if name is None else name.strip())
         self.library.refresh()
         self._show_name()
         self.message = f"saved {self.session.name!r} to {self.library.path}"

@@ -29,7 +29,7 @@ from collections import deque
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Sequence
 
-from hfa.automaton import FLAGS, START, Automaton
+from hfa.automaton import Automaton
 from hfa.behaviors.atomic import ATOMIC, make_atomic
 from hfa.features import Feature
 from hfa.learners.blame import blame as blame_examples
@@ -40,7 +40,7 @@ from hfa.training import Trainer
 from hfa.world import World
 from teleop import worlds
 from teleop.errors import ReplayDiverged, SessionError
-from teleop.events import check_begin, entry_digest, examples_digest, jsonable
+from teleop.events import check_begin, check_name, entry_digest, examples_digest, jsonable
 
 Observer = Callable[[dict], None]
 HISTORY_TICKS = 64
@@ -329,14 +329,19 @@ class Session:
         """Fit and save the automaton to the library (its unused states discarded).
 
         With ``name`` the automaton is saved under that name and the session goes on under it;
-        the library keeps what was saved under the old name. A save the library refuses (a name
-        that one of the automaton's own sub-automata has, say) leaves the name as it was.
+        the library keeps what was saved under the old name. A name another automaton of the
+        library already has is refused (saving would replace it, under whatever uses it), and so
+        is one the library refuses (one of the automaton's own sub-automata): the name stays.
         """
         with self._lock:
             if self.library is None:
                 raise SessionError(f"cannot save {self.name!r}: the session has no library")
             old = self.name
-            self._rename(old if name is None else name)
+            if name is not None and name != old:
+                if self._valid_name(name) in Library(self.library).names():
+                    raise SessionError(f"cannot save {old!r} as {name!r}: {self.library} already has an automaton "
+                                       f"{name!r}; choose another name, or delete that one first")
+                self.automaton.name = name
             try:
                 self.automaton.fit()
                 Library(self.library).save(self.automaton)
@@ -345,10 +350,11 @@ class Session:
                 raise
             self._emit("save", name=self.name, library=str(self.library))
 
-    def _rename(self, name: str) -> None:
-        if not isinstance(name, str) or not name.strip() or name in (START, *FLAGS):
-            raise SessionError(f"cannot save {self.name!r} as {name!r}: not a valid automaton name")
-        self.automaton.name = name.strip()
+    def _valid_name(self, name: Any) -> str:
+        try:
+            return check_name(name, f"cannot save {self.name!r} under a new name")
+        except ValueError as exc:
+            raise SessionError(str(exc)) from None
 
     # -- the clock -------------------------------------------------------------------------------
     def step(self, n: int = 1) -> None:
@@ -406,7 +412,7 @@ class Session:
                 if save:
                     self.save(record["name"])
                 else:
-                    self._rename(record["name"])
+                    self.automaton.name = self._valid_name(record["name"])
                     self._emit("save", name=self.name, **({"library": record["library"]} if "library" in record else {}))
             else:
                 raise SessionError(f"cannot apply a record with op {op!r}")

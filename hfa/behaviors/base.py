@@ -60,7 +60,7 @@ class Behavior:
         self._running = True
         try:
             self.on_start(world)
-        except BaseException:  # a start that fails leaves nothing running (e.g. an automaton's bad bindings)
+        except BaseException:  # a start that fails leaves the behaviour marked not running (e.g. an automaton's bad bindings)
             self._running = False
             raise
 

@@ -288,15 +288,15 @@ def test_parameters_bound_through_two_levels():
 def test_running_with_an_unbound_parameter_is_refused():
     go = ScriptedBehaviour("go", parameters=("target",))
     fetch = commanded("fetch", {"go": State(go, {"target": "$thing"})}, parameters=("thing",))
-    world = world_for(fetch)
     with pytest.raises(UnboundParameter, match="thing"):
-        fetch.start(world)
-    assert not fetch.running
-    with pytest.raises(Error, match="before it was started"):
-        fetch.pulse(world)
+        fetch.start(world_for(fetch))
     loose = commanded("loose", {"go": ScriptedBehaviour("go", parameters=("target",))})
+    world = world_for(loose)
     with pytest.raises(UnboundParameter, match="target"):
-        loose.start(world_for(loose))
+        loose.start(world)  # refused by the automaton's own start, after the behaviour began to start
+    assert not loose.running
+    with pytest.raises(Error, match="before it was started"):
+        loose.pulse(world)
 
 
 def test_bindings_are_checked_when_a_state_is_added():

@@ -99,3 +99,8 @@ def test_every_holistic_setting_changes_the_run_and_the_predator_stays_away():
         setting = {k: v for k, v in setting.items() if k != "cycles_factor"}
         if setting:
             assert run(**setting) != base, setting
+
+
+def test_an_unknown_condition_is_refused():
+    with pytest.raises(ValueError, match="condition='holistic'"):
+        chase_escape_trial(0, condition="holistic", cycles=10, test_cycles=10)

@@ -155,3 +155,28 @@ def test_the_monolithic_variant_teaches_the_same_task_in_one_automaton(tmp_path)
         flat.pulse(world)
         world.tick()
     assert flat.current == "stop" and 0.15 < world.distance() < 0.40
+
+
+def test_a_demonstration_with_a_save_under_a_new_name_replays_it(tmp_path):
+    from teleop import Journal, Session
+    from teleop.recording import BALL_SERVO_FEATURES, BALL_SERVO_STATES
+
+    lib = tmp_path / "lib.json"
+    s = Session(make_world(TOY), name="servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES, library=lib, seed=3,
+                start=3, world_spec=TOY, observers=[Journal(tmp_path / "a.jsonl")])
+    s.direct("forwardR")
+    s.step(30)
+    s.save()
+    s.direct("right")
+    s.step(5)
+    s.save("servo_v2")
+    s.close()
+    demo = demonstration.from_journals([tmp_path / "a.jsonl"])
+    phases = demonstration.replay(demo, library=tmp_path / "again.json")
+    assert phases[0]["name"] == "servo_v2" and phases[0]["examples_match"]
+    assert Library(tmp_path / "again.json").names() == ["servo", "servo_v2"]
+    assert Library(tmp_path / "again.json").entry("servo_v2") == Library(lib).entry("servo_v2")
+    demonstration.replay(demo, library=tmp_path / "mine.json", save_name="mine")  # every save of the phase goes under it
+    assert Library(tmp_path / "mine.json").names() == ["mine"]
+    with pytest.raises(ValueError, match="save_name: ' done ' is not a valid automaton name"):
+        demonstration.replay(demo, library=tmp_path / "x.json", save_name=" done ")

@@ -6,7 +6,6 @@ import threading
 import pytest
 
 from hfa.library import Library
-from hfa.errors import LibraryError
 from teleop import Session, SessionError
 from teleop.journal import Journal, resume
 from teleop.session import choices
@@ -131,20 +130,24 @@ def test_save_under_a_new_name_keeps_the_old_entry_and_resume_replays_the_rename
     again, _ = resume(journal, world=make_world(TOY), library=library)
     assert again.name == "servo_v2" and again.automaton.examples.to_list() == session.automaton.examples.to_list()
     again.close()
-    for bad in ("", "start", "done", 3):
+    for bad in ("", "  ", " done ", " servo_v3", "start", "done", 3):
         with pytest.raises(SessionError, match="not a valid automaton name"):
             session.save(bad)
-    assert session.name == "servo_v2"
+    with pytest.raises(SessionError, match="already has an automaton 'servo'; choose another name"):
+        session.save("servo")  # would replace the first version, under whatever uses it
+    assert session.name == "servo_v2" and Library(library).entry("servo") == old
 
 
-def test_a_save_the_library_refuses_keeps_the_name(session, library):
+def test_saving_under_the_name_of_a_sub_automaton_is_refused_and_keeps_the_name(session, library):
     session.direct("forwardL")
     session.save()
     top = Session(make_world(TOY), name="top", states={"servo": {"automaton": "servo"}, "stop": "stop"}, library=library)
     top.direct("servo")
-    with pytest.raises(LibraryError, match="recursion refused"):
-        top.save("servo")  # it would contain itself
+    with pytest.raises(SessionError, match="already has an automaton 'servo'"):
+        top.save("servo")  # it would replace its own state, and contain itself
     assert top.name == "top" and Library(library).entry("servo")["states"].keys() == {"forwardL"}
+    top.save()
+    assert Library(library).names() == ["servo", "top"]
 
 
 def test_bad_choices_are_refused_with_what_is_known(library):
