@@ -330,25 +330,28 @@ class Session:
 
         With ``name`` the automaton is saved under that name and the session goes on under it;
         the library keeps what was saved under the old name. A name another automaton of the
-        library already has is refused (saving would replace it, under whatever uses it), and so
-        is one the library refuses (one of the automaton's own sub-automata): the name stays.
+        library already has is refused (saving would replace it, under whatever uses it).
         """
         with self._lock:
-            if self.library is None:
-                raise SessionError(f"cannot save {self.name!r}: the session has no library")
-            old = self.name
-            if name is not None and name != old:
+            if name is not None and name != self.name and self.library is not None:
                 if self._valid_name(name) in Library(self.library).names():
-                    raise SessionError(f"cannot save {old!r} as {name!r}: {self.library} already has an automaton "
+                    raise SessionError(f"cannot save {self.name!r} as {name!r}: {self.library} already has an automaton "
                                        f"{name!r}; choose another name, or delete that one first")
-                self.automaton.name = name
-            try:
-                self.automaton.fit()
-                Library(self.library).save(self.automaton)
-            except BaseException:
-                self.automaton.name = old
-                raise
-            self._emit("save", name=self.name, library=str(self.library))
+            self._store(name)
+
+    def _store(self, name: str | None) -> None:
+        """Save under ``name`` (default: the current one), replacing what the library has."""
+        if self.library is None:
+            raise SessionError(f"cannot save {self.name!r}: the session has no library")
+        old = self.name
+        self.automaton.name = old if name is None else self._valid_name(name)
+        try:
+            self.automaton.fit()
+            Library(self.library).save(self.automaton)
+        except BaseException:
+            self.automaton.name = old
+            raise
+        self._emit("save", name=self.name, library=str(self.library))
 
     def _valid_name(self, name: Any) -> str:
         try:
@@ -410,7 +413,7 @@ class Session:
                 self.forget(record["examples"])
             elif op == "save":
                 if save:
-                    self.save(record["name"])
+                    self._store(record["name"])  # a replay redoes the save, whatever the library has now
                 else:
                     self.automaton.name = self._valid_name(record["name"])
                     self._emit("save", name=self.name, **({"library": record["library"]} if "library" in record else {}))

@@ -176,6 +176,7 @@ def test_a_demonstration_with_a_save_under_a_new_name_replays_it(tmp_path):
     assert phases[0]["name"] == "servo_v2" and phases[0]["examples_match"]
     assert Library(tmp_path / "again.json").names() == ["servo", "servo_v2"]
     assert Library(tmp_path / "again.json").entry("servo_v2") == Library(lib).entry("servo_v2")
+    assert demonstration.replay(demo, library=tmp_path / "again.json")[0]["examples_match"]  # rerun over its own output
     demonstration.replay(demo, library=tmp_path / "mine.json", save_name="mine")  # every save of the phase goes under it
     assert Library(tmp_path / "mine.json").names() == ["mine"]
     with pytest.raises(ValueError, match="save_name: ' done ' is not a valid automaton name"):
