@@ -108,7 +108,9 @@ def render(client_id: int, pose, window: Window) -> np.ndarray:
 def project(point_m, pose) -> tuple[float, float] | None:
     """Native pixel ``(u, v)`` of a world point seen from ``pose``; None if it is behind the camera."""
     pos, quat = pose
-    local = rotation_matrix(quat).T @ (np.asarray(point_m, dtype=float) - np.asarray(pos, dtype=float))
-    if local[0] <= NEAR_M:
+    d = [float(a) - float(b) for a, b in zip(point_m, pos)]
+    R = rotation_matrix(quat).tolist()  # R^T d written out: a BLAS product's rounding differs by CPU
+    x, y, z = (R[0][i] * d[0] + R[1][i] * d[1] + R[2][i] * d[2] for i in range(3))
+    if x <= NEAR_M:
         return None
-    return (NATIVE_WIDTH_PX / 2 - FOCAL_PX * local[1] / local[0], NATIVE_HEIGHT_PX / 2 - FOCAL_PX * local[2] / local[0])
+    return (NATIVE_WIDTH_PX / 2 - FOCAL_PX * y / x, NATIVE_HEIGHT_PX / 2 - FOCAL_PX * z / x)

@@ -25,6 +25,11 @@ from humanoid.leg_ik import LegIK
 from humanoid.urdf import NECK_JOINTS, SIDES, joint_names
 
 
+def _wrapped(angle_rad: float) -> float:
+    """``angle_rad`` wrapped to (-pi, pi], by the C library's trigonometry (NumPy's differs by CPU)."""
+    return math.atan2(math.sin(angle_rad), math.cos(angle_rad))
+
+
 @dataclass(frozen=True)
 class GaitParams:
     """Tuning of the walk. Lengths in metres, angles in radians, times in seconds."""
@@ -206,7 +211,7 @@ class Gait:
         if heading_rad is not None:
             if self._heading_ref_rad is None:
                 self._heading_ref_rad = heading_rad
-            self._heading_error_rad = float(np.angle(np.exp(1j * (heading_rad - self._heading_ref_rad))))
+            self._heading_error_rad = _wrapped(heading_rad - self._heading_ref_rad)
         self._update_command(dt)
         if self.amplitude > 0.0:
             self.phase = (self.phase + dt / (2.0 * self.params.step_period_s)) % 1.0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import numpy as np
 
 
@@ -19,12 +20,12 @@ def from_pybullet(quat_xyzw) -> np.ndarray:
 
 def yaw_quat_wxyz(yaw_rad: float) -> np.ndarray:
     """Rotation about +z by ``yaw_rad``."""
-    return np.array([np.cos(yaw_rad / 2), 0.0, 0.0, np.sin(yaw_rad / 2)])
+    return np.array([math.cos(yaw_rad / 2), 0.0, 0.0, math.sin(yaw_rad / 2)])
 
 
 def pitch_quat_wxyz(pitch_rad: float) -> np.ndarray:
     """Rotation about +y by ``pitch_rad``."""
-    return np.array([np.cos(pitch_rad / 2), 0.0, np.sin(pitch_rad / 2), 0.0])
+    return np.array([math.cos(pitch_rad / 2), 0.0, math.sin(pitch_rad / 2), 0.0])
 
 
 def multiply(a_wxyz, b_wxyz) -> np.ndarray:

@@ -22,6 +22,7 @@ and gravity; the world must call ``p.stepSimulation`` once after every :meth:`Ro
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import sys
 from typing import Mapping
@@ -187,7 +188,7 @@ class Robot:
         """Ground-truth x, y and heading (yaw of the torso's forward axis), for evaluation only."""
         position, quat = self.link_pose("torso")
         forward = rotation_matrix(quat)[:, 0]
-        return float(position[0]), float(position[1]), float(np.arctan2(forward[1], forward[0]))
+        return float(position[0]), float(position[1]), math.atan2(float(forward[1]), float(forward[0]))
 
     def fallen(self) -> bool:
         """Whether the IMU says the torso has tipped over."""

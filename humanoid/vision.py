@@ -9,6 +9,7 @@ the window. Every figure is in native 640x480 pixels whatever is rendered.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -136,7 +137,8 @@ class StereoVision:
             if blob is None:
                 blob, camera = slave, "slave" if slave is not None else "none"
             elif slave is not None:
-                baseline_m = float(np.linalg.norm(np.subtract(camera_poses[MASTER][0], camera_poses[SLAVE][0])))
+                dx, dy, dz = (float(a) - float(b) for a, b in zip(camera_poses[MASTER][0], camera_poses[SLAVE][0]))
+                baseline_m = math.sqrt(dx * dx + dy * dy + dz * dz)  # not np.linalg.norm: BLAS differs by CPU
                 disparity_px = blob.x_px - slave.x_px
                 distance = FOCAL_PX * baseline_m / disparity_px if disparity_px > 0.5 else None
         return Sighting(camera=camera, blob=blob, stereo_distance_m=distance, n_frames=self._n_frames)

@@ -12,6 +12,8 @@ after this file changes) compiles, ~4 s.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -183,6 +185,32 @@ def roulette(classifiers: np.ndarray, strength: np.ndarray, bid_factor: np.ndarr
         if weights[j] > target:
             return j
     return classifiers.size - 1
+
+
+@njit(cache=True)
+def auction(internal: np.ndarray, strength: np.ndarray, bid_factor: np.ndarray, bid_coefficient: float,
+            use_bid_factor: bool, floor: float, uniforms: np.ndarray, capacity: int) -> np.ndarray:
+    """The ``capacity`` winners of MS-int drawn without replacement in proportion to bid.
+
+    Efraimidis-Spirakis: the largest keys log(u) / max(bid, floor), in decreasing order, ties
+    to the earlier position. The log is the C library's, not NumPy's (whose code depends on the
+    CPU's SIMD), and the selection is an explicit scan, not a partition whose order NumPy chooses.
+    """
+    keys = np.empty(internal.size)
+    for j in range(internal.size):
+        positive = max(strength[internal[j]], 0.0)
+        bid = bid_factor[internal[j]] * positive if use_bid_factor else bid_coefficient * positive
+        keys[j] = math.log(uniforms[j]) / (bid if bid >= floor else floor)
+    taken = np.zeros(internal.size, dtype=np.bool_)
+    winners = np.empty(capacity, dtype=np.int64)
+    for q in range(capacity):
+        best = -1
+        for j in range(internal.size):
+            if not taken[j] and (best < 0 or keys[j] > keys[best]):
+                best = j
+        taken[best] = True
+        winners[q] = internal[best]
+    return winners
 
 
 @njit(cache=True)

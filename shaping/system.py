@@ -23,6 +23,7 @@ breeding and the covers' new rules stay NumPy and Python, as do all random draws
 
 from __future__ import annotations
 
+import decimal
 import math
 from itertools import accumulate, chain
 from typing import Any, Callable, Sequence
@@ -39,6 +40,22 @@ _EMPTY = np.zeros(0, dtype=np.int64)
 FORMAT_VERSION = 1
 """Version of the data written by :meth:`ClassifierSystem.to_dict`."""
 _WEIGHT_FLOOR = 1e-6  # selection weight of a classifier whose bid is <= 0 (§2.3, proposed)
+
+
+def specificity_powers(n_bits: int, coefficient: float, exponent: float) -> np.ndarray:
+    """``coefficient * spec ** exponent`` for spec = c / n_bits, c = 0 .. n_bits.
+
+    The power is correctly rounded by decimal arithmetic rather than taken from ``np.power`` or
+    the C library: NumPy's power runs other code on AVX-512 CPUs, and these factors enter every
+    strength, so a bid must not depend on the CPU (docs/decisions.md, "Portability").
+    """
+    def power(spec: float) -> float:
+        if spec == 0.0:
+            return 0.0 if exponent else 1.0
+        with decimal.localcontext(prec=40):
+            return float(decimal.Decimal(spec) ** decimal.Decimal(float(exponent)))
+
+    return np.array([coefficient * power(c / n_bits) for c in range(n_bits + 1)])
 
 
 def is_steady_state(energies: Sequence[float], window: int) -> bool:
@@ -280,6 +297,7 @@ class ClassifierSystem(BaseEstimator):
         self._everyone = np.ones(n, dtype=bool)  # the mask of matching without inhibition
         self._effector_code = np.zeros(n, dtype=np.int64)
         self._bid_factor = np.full(n, float(self.bid_coefficient))
+        self._bid_table = specificity_powers(2 * k, self.bid_coefficient, self.bid_specificity_exponent)
         self._has_hash = np.zeros(n, dtype=bool)
         # per classifier: rewards received, their sum, sum of squares, variance, variance ranked by mutespec
         self._reward_statistics = np.zeros((5, n))
@@ -340,19 +358,17 @@ class ClassifierSystem(BaseEstimator):
                 self._effector_code, self._has_hash, self._reward_statistics)
 
     def _refresh_bid_factors(self, rows: np.ndarray) -> None:
-        """c_bid * spec^beta of rewritten ``rows`` (nothing to do when beta = 0)."""
+        """c_bid * spec^beta of rewritten ``rows`` (nothing to do when beta = 0), from the table of
+        :func:`specificity_powers` indexed by the number of non-``#`` bits."""
         if not self.bid_specificity_exponent:
             return
-        if rows.size <= 2:  # covers and mutespec: Python floats beat NumPy's per-call overhead
-            n = self.n_classifiers
+        n = self.n_classifiers
+        if rows.size <= 2:  # covers and mutespec: Python ints beat NumPy's per-call overhead
             for r in rows.tolist():
-                specificity = (int(self._care[r]).bit_count() + int(self._care[r + n]).bit_count()) / (
-                    2 * self.message_length)
-                self._bid_factor[r] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
+                self._bid_factor[r] = self._bid_table[int(self._care[r]).bit_count() + int(self._care[r + n]).bit_count()]
         else:
             care = self.care_[:, rows]
-            specificity = (np.bitwise_count(care[0]) + np.bitwise_count(care[1])) / (2 * self.message_length)
-            self._bid_factor[rows] = self.bid_coefficient * specificity ** self.bid_specificity_exponent
+            self._bid_factor[rows] = self._bid_table[np.bitwise_count(care[0]) + np.bitwise_count(care[1])]
 
     def _write(self, rows: np.ndarray, care: np.ndarray, value: np.ndarray, action: np.ndarray,
                strength: np.ndarray | float) -> None:
@@ -466,12 +482,10 @@ class ClassifierSystem(BaseEstimator):
             self.inhibition_threshold if inhibit else 0.0, hits)
         return MatchSet(message_list, hits, matched[:n_effector], matched[n_effector:]), by_environment
 
-    def _bids(self, classifiers: np.ndarray) -> np.ndarray:
-        """bid(C) = c_bid * spec(C)^beta * max(Str(C), 0) (§2.6.2, proposed)."""
-        positive = np.maximum(self.strength_.take(classifiers), 0.0)
-        if self.bid_specificity_exponent:
-            return self._bid_factor.take(classifiers) * positive
-        return self.bid_coefficient * positive
+    def _mean_strength(self) -> float:
+        """``strength_.mean()`` by NumPy's pairwise sum, compiled (:func:`shaping._kernels.total`):
+        the same on every CPU."""
+        return _kernels.total(self.strength_) / self.n_classifiers
 
     def _uniform(self) -> float:
         """A uniform draw in [0, 1) from ``rng_``, buffered because one Generator call costs ~1 us."""
@@ -517,9 +531,8 @@ class ClassifierSystem(BaseEstimator):
         if capacity == 1:
             winner = self._roulette(internal)
             return internal[winner : winner + 1]
-        bids = np.maximum(self._bids(internal), _WEIGHT_FLOOR)
-        keys = np.log(self.rng_.random(internal.size)) / bids  # Efraimidis-Spirakis weighted sampling
-        return internal[np.argpartition(-keys, capacity - 1)[:capacity]]
+        return _kernels.auction(internal, self.strength_, self._bid_factor, self.bid_coefficient,
+                                self._use_bid_factor, _WEIGHT_FLOOR, self.rng_.random(internal.size), capacity)
 
     # ------------------------------------------------------------------ credit apportionment
 
@@ -747,7 +760,7 @@ class ClassifierSystem(BaseEstimator):
         strength[match_set.effector] = np.inf
         strength[match_set.internal] = np.inf
         row = np.array([int(strength.argmin())])
-        self._write(row, care[:, None], (messages & care)[:, None], self._random_actions(1), self.strength_.mean())
+        self._write(row, care[:, None], (messages & care)[:, None], self._random_actions(1), self._mean_strength())
         self.n_covered_ += 1
         r, n = int(row[0]), self.n_classifiers
         matched = match_set.message_list.values
@@ -781,7 +794,7 @@ class ClassifierSystem(BaseEstimator):
         padding = int(self.rng_.integers(0, 1 << self._effector_shift))
         action = (((self.effector_tag << self.effector_length) | command) << self._effector_shift) | padding
         row = np.array([int(self.strength_.argmin())])
-        self._write(row, care[:, None], value[:, None], np.array([action]), self.strength_.mean())
+        self._write(row, care[:, None], value[:, None], np.array([action]), self._mean_strength())
         self.n_covered_ += 1
         return int(row[0])
 
@@ -805,7 +818,7 @@ class ClassifierSystem(BaseEstimator):
         if variance <= 0.0 or variance < self.mutespec_threshold * total_variance / self._n_varied:
             return None
         strength = self.strength_
-        weakest = sorted(strength.argpartition(2)[:3].tolist(), key=strength.__getitem__)
+        weakest = np.argsort(strength, kind="stable")[:3].tolist()  # ties by index, on every CPU
         rows = np.array([r for r in weakest if r != parent][:2])
         self._n_varied -= _kernels.specialise(parent, self._uniform(), rows, self.message_length, self._value,
                                               strength, *self._cache_arguments())
