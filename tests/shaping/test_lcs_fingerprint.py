@@ -3,7 +3,10 @@
 The digests were first computed before the per-cycle work moved to compiled kernels
 (shaping/_kernels.py): any change of the random stream, of an operation's order or of a rounding shows up here. The
 experiments built on the classifier system rely on this. Re-pinned once for an intended change (issue 6): internal
-messages are posted with the internal tag, and a frozen cycle (every 97th here) runs no cover detector.
+messages are posted with the internal tag, and a frozen cycle (every 97th here) runs no cover detector. Re-pinned
+again for portability (issue 11): the auction's winners and mutespec's weakest classifiers no longer come from
+``np.argpartition``, whose order depends on the SIMD code NumPy runs, so the old digests held on one CPU only.
+``tests/test_portability.py`` checks them under lower CPU levels.
 """
 
 import hashlib
@@ -15,14 +18,14 @@ from shaping import ClassifierSystem
 from shaping.chase import ChaseTask, RPChase
 
 CONFIGS = {
-    "ics": ({}, "e3aee1c802707347"),
+    "ics": ({}, "05698958a42d7899"),
     "lcs0": ({"ga_trigger": "period", "mutespec_threshold": None, "inhibition_threshold": None},
              "2d85dcaa1b3ca189"),
-    "message_list_2": ({"message_list_length": 2}, "1e090137a39d3c45"),
-    "message_list_4": ({"message_list_length": 4}, "7fb0080f4f0ea0f1"),
-    "no_effector_messages": ({"match_effector_messages": False}, "322014d47682c588"),
-    "whole_reinforcement": ({"share_reinforcement": False}, "82e1287b2d27ed1d"),
-    "specificity_bids": ({"bid_specificity_exponent": 1.5}, "0aaaa944b6213457"),
+    "message_list_2": ({"message_list_length": 2}, "e7cffbdff7ebe4a9"),
+    "message_list_4": ({"message_list_length": 4}, "5803081c4fd70e44"),
+    "no_effector_messages": ({"match_effector_messages": False}, "14eee750d85917fe"),
+    "whole_reinforcement": ({"share_reinforcement": False}, "bc79646659d77b04"),
+    "specificity_bids": ({"bid_specificity_exponent": 1.5}, "7f9b21b186c48add"),
     "lcs0_list_3_specificity": ({"ga_trigger": "period", "ga_period": 200, "mutespec_threshold": None,
                                  "inhibition_threshold": None, "message_list_length": 3,
                                  "bid_specificity_exponent": 0.5}, "1e4939e5e0c59ce1"),
