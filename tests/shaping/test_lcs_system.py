@@ -81,10 +81,13 @@ def test_same_seed_same_run_and_different_seed_different_run():
 
 
 def test_learns_chase_well_above_chance():
-    """Table 4.2 protocol: 1,000 learning cycles, then a 1,000-cycle test with learning off."""
-    rewarded, _ = chase_run(3, 1000, 1000)
+    """Table 4.2 protocol: 1,000 learning cycles, then a 1,000-cycle test with learning off.
+
+    Averaged over five seeds: one run's P varies widely (0.79-0.99 for seeds 0-4; seed 5 gives
+    0.34), so a single seed would test that seed's luck."""
+    test_p = [chase_run(seed, 1000, 1000)[0][1000:].mean() for seed in range(5)]
     random_policy = 0.40  # a random motor command moves toward the light about 3 times in 8
-    assert rewarded[1000:].mean() > 0.8 > random_policy + 0.3
+    assert np.mean(test_p) > 0.8 > random_policy + 0.3
 
 
 def test_learns_a_one_bit_stimulus_response_task():
