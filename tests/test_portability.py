@@ -46,8 +46,10 @@ LEVELS = {
     "numpy-x86-64-v2": ("X86_V3", {"NPY_DISABLE_CPU_FEATURES": " ".join(("X86_V3", "X86_V4", *_AVX512))}),
     "openblas-prescott": (None, {"OPENBLAS_CORETYPE": "Prescott"}),
     "libm-without-fma": ("FMA3", {"GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA"}),
+    "x86-64-v2": ("X86_V3", {"NPY_DISABLE_CPU_FEATURES": " ".join(("X86_V3", "X86_V4", *_AVX512)),
+                             "OPENBLAS_CORETYPE": "Nehalem", "GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA"}),
 }
-LIBM_LEVELS = {"libm-without-fma"}
+LIBM_LEVELS = {"libm-without-fma", "x86-64-v2"}
 """Levels under which glibc's libm rounds a few results differently (about 1 call in 1,600 by one
 ulp): the humanoid's poses then differ in their last bits (by under 1e-14 m), so they are compared
 in micrometres; everything else, the features included, stays bit for bit the same."""
