@@ -19,6 +19,13 @@ the sensor it comes from can be identified (L174); a source that senses nothing 
 Optional keys: ``behaviour`` (the trainer's behaviour a basic module implements; default its
 name), ``n_classifiers`` and ``frozen``.
 A switch picks child ``code % len(selects)``; with 3 children and 2 bits, code 3 picks the first.
+
+Where the upward bits come from is the architecture's ``upward`` option. ``"action"`` (the
+default): they are the tail of the module's action, so one classifier proposes the command and
+the bits, and the two are credited together. ``"separate"``: each module with upward bits has a
+second, small classifier system reading the same input whose actions are the upward bits only, so
+the bits are "a one-bit message to the switch" sent "besides the message directed to motors if
+that is the case" (L351) by classifiers of their own, which can be credited apart from the command.
 """
 
 from __future__ import annotations
@@ -53,12 +60,14 @@ class Decision:
         actions: Each module's full action (command or selection, then upward bits), None if it
             had no effector message.
         selected: For each switch, the module it selected (on the chain or not).
+        upward: The upward bits each module sent (0 when it sent none).
     """
 
     command: int | None
     chain: tuple[str, ...]
     actions: Mapping[str, int | None]
     selected: Mapping[str, str]
+    upward: Mapping[str, int]
 
 
 class StimulusResponseLCS(ClassifierSystem):
@@ -92,6 +101,12 @@ class Architecture:
         lcs_params: Further :class:`ClassifierSystem` parameters for every module.
         stimulus_response: Build every module as a :class:`StimulusResponseLCS` (no internal
             messages), as the book's Ch. 4 architectures are.
+        upward: ``"action"`` (upward bits are the tail of a module's action) or ``"separate"``
+            (posted by classifiers of their own, ``upward_modules``; module docstring).
+            Non-canonical: the book does not say which (L351).
+        n_upward_classifiers: With ``upward="separate"``, the population of a module's upward
+            classifiers, taken from the module's own: a module of n rules keeps n minus this many
+            for its command, so every architecture keeps the same number of rules.
         random_state: Seed of the modules' generators (each module gets its own stream).
 
     Raises:
@@ -103,11 +118,16 @@ class Architecture:
 
     def __init__(self, description: Mapping[str, Any], *, sensors: Mapping[str, int], motor_bits: int,
                  n_classifiers: int = 300, lcs_params: Mapping[str, Any] | None = None,
-                 stimulus_response: bool = False, random_state: int | None = None) -> None:
+                 stimulus_response: bool = False, upward: str = "action", n_upward_classifiers: int = 20,
+                 random_state: int | None = None) -> None:
         self.description = copy.deepcopy(dict(description))
         self.sensors = dict(sensors)
         self.motor_bits = motor_bits
         self.stimulus_response = stimulus_response
+        if upward not in ("action", "separate"):
+            raise DescriptionError(f"architecture: upward={upward!r} must be 'action' or 'separate'")
+        self.upward = upward
+        self.n_upward_classifiers = n_upward_classifiers
         specs = self._check(self.description)
         self.specs = specs
         self.parent = {child: name for name, s in specs.items() for child in s.get("selects", ())}
@@ -121,9 +141,22 @@ class Architecture:
         """Modules in the order they act each cycle: level 1 first, the top switch last."""
         seeds = np.random.SeedSequence(random_state).spawn(len(specs))
         self.modules: dict[str, ClassifierSystem] = {}
+        self.upward_modules: dict[str, ClassifierSystem] = {}
+        """With ``upward="separate"``: the classifiers that post each module's upward bits."""
         self.frozen: set[str] = set()
         for (name, spec), seed in zip(specs.items(), seeds):
-            self.modules[name] = self._build(spec, n_classifiers, dict(lcs_params or {}), seed)
+            n = spec.get("n_classifiers", n_classifiers)
+            separate = upward == "separate" and spec.get("upward_bits", 0) > 0
+            if separate and not (isinstance(n_upward_classifiers, int) and 2 <= n_upward_classifiers <= n - 2):
+                raise DescriptionError(f"module {name!r}: n_upward_classifiers={n_upward_classifiers!r} must be an "
+                                       f"integer in 2..{n - 2} (the module has {n} classifiers)")
+            first, up = self.output_bits(name)
+            k = max(TAG_BITS + sum(self._input_layout(spec)), TAG_BITS + first + (0 if separate else up))
+            if separate:
+                self.modules[name] = self._build(k, first, n - n_upward_classifiers, lcs_params, seed)
+                self.upward_modules[name] = self._build(k, up, n_upward_classifiers, lcs_params, seed.spawn(1)[0])
+            else:
+                self.modules[name] = self._build(k, first + up, n, lcs_params, seed)
             if spec.get("frozen", False):
                 self.frozen.add(name)
         self._acted: tuple[str, ...] = ()
@@ -247,12 +280,9 @@ class Architecture:
         first = self.motor_bits if "inputs" in spec else _bits_for(len(spec["selects"]))
         return first, spec.get("upward_bits", 0)
 
-    def _build(self, spec: Mapping[str, Any], n_default: int, params: dict, seed: np.random.SeedSequence) -> ClassifierSystem:
-        source_bits, payload = self._input_layout(spec)
-        first, upward = self.output_bits(spec["name"])
-        effector_length = first + upward
-        k = max(TAG_BITS + source_bits + payload, TAG_BITS + effector_length)
-        n = spec.get("n_classifiers", n_default)
+    def _build(self, k: int, effector_length: int, n: int, lcs_params: Mapping[str, Any] | None,
+               seed: np.random.SeedSequence) -> ClassifierSystem:
+        params = dict(lcs_params or {})
         params.setdefault("ga_n_replaced", max(1, n // 10))  # m = 10% of |CS| whatever the module's size
         params.update(message_length=k, tag_length=TAG_BITS, effector_length=effector_length, n_classifiers=n,
                       random_state=np.random.default_rng(seed))
@@ -308,20 +338,30 @@ class Architecture:
         _, upward = self.output_bits(name)
         return action >> upward, action & ((1 << upward) - 1)
 
-    def act_alone(self, name: str, sensors: Mapping[str, int]) -> int | None:
-        """Let one basic module act on its own (training it apart, L207); returns its action."""
+    def act_alone(self, name: str, sensors: Mapping[str, int]) -> Decision:
+        """Let one basic module act on its own (training it apart, L207): the chain is the module."""
         if self.is_switch(name):
             raise DescriptionError(f"act_alone: {name!r} is a switch; only basic modules act alone")
         self._acted = (name,)
-        action = self.modules[name].act(self.messages(name, sensors), learning=name not in self.frozen)
-        self._cover_if_stuck(name)
-        return action
+        action, upward = self._act_module(name, self.messages(name, sensors))
+        return Decision(self.split(name, action)[0], (name,), {name: action}, {}, {name: upward})
 
-    def _cover_if_stuck(self, name: str) -> None:
+    def _act_module(self, name: str, messages: list[int]) -> tuple[int | None, int]:
+        """One module acts: (its full action, command or selection then upward bits; the upward bits)."""
+        learning = name not in self.frozen
+        action = self.modules[name].act(messages, learning=learning)
+        self._cover_if_stuck(name, self.modules[name])
+        if name not in self.upward_modules:
+            return action, self.split(name, action)[1]
+        upward = self.upward_modules[name].act(messages, learning=learning)
+        self._cover_if_stuck(name, self.upward_modules[name])
+        upward = upward or 0
+        return (None if action is None else (action << self.output_bits(name)[1]) | upward), upward
+
+    def _cover_if_stuck(self, name: str, lcs: ClassifierSystem) -> None:
         """Call the cover detector (L95) for a learning module whose match set has no effector
         classifier of positive strength: its rules for this situation are all punished below zero
         (a mouse pinned in a corner, say), and roulette among them would never try anything new."""
-        lcs = self.modules[name]
         effector = lcs.match_set_.effector
         if name not in self.frozen and (effector.size == 0 or lcs.strength_[effector].max() <= 0.0):
             lcs.cover_detector(lcs.match_set_)
@@ -329,6 +369,7 @@ class Architecture:
     def act(self, sensors: Mapping[str, int]) -> Decision:
         """Every module acts, bottom up; the switches' choices decide whose command is executed."""
         actions: dict[str, int | None] = {}
+        upward: dict[str, int] = {}
         for name in self.order:
             spec = self.specs[name]
             if "inputs" in spec:
@@ -337,11 +378,10 @@ class Architecture:
                 bits, width = 0, 0
                 for child in spec["selects"]:
                     up = self.specs[child]["upward_bits"]
-                    bits, width = (bits << up) | self.split(child, actions[child])[1], width + up
+                    bits, width = (bits << up) | upward[child], width + up
                 messages = [encode_message(ENVIRONMENT_TAG, bits, payload_length=width,
                                            message_length=self.modules[name].message_length, tag_length=TAG_BITS)]
-            actions[name] = self.modules[name].act(messages, learning=name not in self.frozen)
-            self._cover_if_stuck(name)
+            actions[name], upward[name] = self._act_module(name, messages)
         self._acted = self.order
         selected = {}
         for name in self.switches:
@@ -352,15 +392,26 @@ class Architecture:
             node = selected[node]
             chain.append(node)
         command, _ = self.split(node, actions[node])
-        return Decision(command, tuple(chain), actions, selected)
+        return Decision(command, tuple(chain), actions, selected, upward)
 
-    def learn(self, reinforcement: Mapping[str, float | None]) -> None:
-        """Close the cycle: each module that acted learns its reinforcement (frozen or absent: None)."""
+    def learn(self, reinforcement: Mapping[str, float | None], upward: Mapping[str, float | None] | None = None) -> None:
+        """Close the cycle: each module that acted learns its reinforcement (frozen or absent: None).
+
+        ``upward`` is the reinforcement of the modules' upward classifiers (``upward="separate"``);
+        without it they learn their module's.
+        """
         unknown = set(reinforcement) - set(self._acted)
         if unknown:
             raise DescriptionError(f"learn: modules {sorted(unknown)} did not act this cycle")
+        if upward is None:
+            upward = reinforcement
+        elif set(upward) - (set(self._acted) & set(self.upward_modules)):
+            raise DescriptionError(f"learn: modules {sorted(set(upward) - (set(self._acted) & set(self.upward_modules)))} "
+                                   "have no upward classifiers or did not act this cycle")
         for name in self._acted:
             self.modules[name].learn(None if name in self.frozen else reinforcement.get(name))
+            if name in self.upward_modules:
+                self.upward_modules[name].learn(None if name in self.frozen else upward.get(name))
         self._acted = ()
 
 

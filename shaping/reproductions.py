@@ -9,6 +9,7 @@ seed ``seed + i``). ``scale`` multiplies every cycle count (1 = the defaults doc
 
 from __future__ import annotations
 
+import copy
 import csv
 import io
 import json
@@ -125,18 +126,22 @@ BOOK_TABLE_4_5 = {  # chasing, escaping, global (L364-L376)
     "modular-switch-long": (0.980, 0.978, 0.984),
     "modular-switch-short": (0.942, 0.920, 0.931),
 }
+UPWARD_CLASSIFIERS = 20
+"""With separate upward bits, the rules of a switch child that post them (of its 100; 8 or 32 situations, one bit)."""
 TABLE_4_5_CYCLES = {"monolithic": 15000, "holistic-switch": 15000, "modular-switch-long": 5000, "modular-switch-short": 2000}
 """The book's learning cycles (per phase for the modular conditions, L377)."""
 
 
-def chase_escape_trial(seed: int, *, condition: str, cycles: int, test_cycles: int, credit: str = "chain",
-                       punishment: float = -15.0, judge: str = JUDGE, lcs_params: Mapping[str, Any] | None = None,
-                       world: type[ChaseEscapeWorld] = ChaseEscapeWorld, fields: Sequence[str] = ()) -> dict[str, Any]:
-    """One Table 4.5 run: learn under ``condition`` then a frozen test session.
+def chase_escape_session(seed: int, *, condition: str, cycles: int, credit: str = "chain", punishment: float = -15.0,
+                         judge: str = JUDGE, lcs_params: Mapping[str, Any] | None = None,
+                         world: type[ChaseEscapeWorld] = ChaseEscapeWorld, fields: Sequence[str] = (),
+                         upward: str = "action") -> Session:
+    """One Table 4.5 run's session, trained under ``condition``.
 
-    The keywords after ``test_cycles`` change one setting for the ``holistic`` experiment:
-    holistic credit, the trainer's punishment and judge, classifier-system parameters, the world,
-    and for ``condition="basic-module"`` the fields that one module of 100 rules reads.
+    The keywords after ``cycles`` change one setting for the ``holistic`` and ``upward-message``
+    experiments: holistic credit, the trainer's punishment and judge, classifier-system
+    parameters, the world, for ``condition="basic-module"`` the fields that one module of 100
+    rules reads, and how a switch's modules send their upward bits (``Architecture(upward=)``).
     """
     sensors, motor_bits = world().sensor_widths, world.motor_bits
     params = {**ARCH_PARAMS, "lcs_params": {**LCS_PARAMS, **(lcs_params or {})}}
@@ -152,10 +157,16 @@ def chase_escape_trial(seed: int, *, condition: str, cycles: int, test_cycles: i
         policy = holistic(arch, cycles)
     else:
         arch = Architecture(two_level_switch({"chase": CHASE_FIELDS, "escape": ESCAPE_FIELDS}), sensors=sensors,
-                            motor_bits=motor_bits, n_classifiers=100, random_state=seed, **params)
+                            motor_bits=motor_bits, n_classifiers=100, random_state=seed, upward=upward,
+                            n_upward_classifiers=UPWARD_CLASSIFIERS, **params)
         policy = (holistic(arch, cycles, credit=credit) if condition == "holistic-switch"
                   else modular(arch, basic_cycles=cycles, switch_cycles=cycles))
-    session = Session(world, ChaseEscapeTrainer(judge=judge, punishment=punishment), arch, seed=seed).train(policy)
+    return Session(world, ChaseEscapeTrainer(judge=judge, punishment=punishment), arch, seed=seed).train(policy)
+
+
+def chase_escape_trial(seed: int, *, condition: str, cycles: int, test_cycles: int, **setting: Any) -> dict[str, Any]:
+    """One Table 4.5 run: :func:`chase_escape_session`, then a frozen test session."""
+    session = chase_escape_session(seed, condition=condition, cycles=cycles, **setting)
     return {"test": session.test(test_cycles).performance(), "curve": windowed(session.curve, CURVE_WINDOW),
             "learning_tail": float(np.mean(session.curve[-test_cycles:])), "phases": session.phases}
 
@@ -262,6 +273,107 @@ def holistic_credit(*, runs: int = 8, seed: int = 0, scale: float = 1.0, out_dir
     g = {label: v["holistic-switch"]["global"]["mean"] for label, v in variants.items()}
     return {"experiment": "holistic", "runs": runs, "seed": seed, "scale": scale, "tracking": tracking,
             "variants": variants, "best_holistic_setting": max(g, key=g.get), "files": files}
+
+
+# ---------------------------------------------------------------------- the upward bit as a message of its own
+
+UPWARD_CONDITIONS: dict[str, tuple[str, dict[str, Any]]] = {
+    "monolithic": ("monolithic", {}),
+    "holistic switch, bits in the action (Table 4.5)": ("holistic-switch", {}),
+    "holistic switch, bits in the action, credit to every module": ("holistic-switch", {"credit": "all"}),
+    "holistic switch, separate bits, credit to the chain and the bits it read": ("holistic-switch", {"upward": "separate"}),
+    "holistic switch, separate bits, credit to every module": ("holistic-switch", {"upward": "separate", "credit": "all"}),
+    "modular switch long, bits in the action (Table 4.5)": ("modular-switch-long", {}),
+    "modular switch long, separate bits": ("modular-switch-long", {"upward": "separate"}),
+    "modular switch short, bits in the action (Table 4.5)": ("modular-switch-short", {}),
+    "modular switch short, separate bits": ("modular-switch-short", {"upward": "separate"}),
+}
+"""Conditions of the ``upward-message`` experiment: (Table 4.5 condition, setting of chase_escape_session)."""
+
+
+class TestTrace:
+    """What a frozen test did: holes (no command: the acting module has no rule) and each
+    switch child's upward bit, counted with and without the predator."""
+
+    def __init__(self, architecture: Architecture, program: ChaseEscapeTrainer) -> None:
+        self.program = program
+        self.children = [n for n in architecture.basic if architecture.output_bits(n)[1]]
+        self.cycles = self.holes = 0
+        self.bits = {n: {"predator": [0, 0], "no predator": [0, 0]} for n in self.children}
+
+    def __call__(self, decision: Any, move: Any) -> None:
+        self.cycles += 1
+        self.holes += decision.command is None
+        when = "predator" if self.program.active("escape", move.before) else "no predator"
+        for name in self.children:
+            counts = self.bits[name][when]
+            counts[0] += decision.upward[name] != 0
+            counts[1] += 1
+
+    def summary(self) -> dict[str, Any]:
+        """Fraction of hole cycles, and P(bit = 1) per child with and without the predator."""
+        return {"holes": self.holes / self.cycles if self.cycles else None,
+                "bit_1": {n: {w: (c[0] / c[1] if c[1] else None) for w, c in b.items()} for n, b in self.bits.items()}}
+
+
+def upward_message_trial(seed: int, *, condition: str, cycles: int, test_cycles: int, **setting: Any) -> dict[str, Any]:
+    """A Chase/Escape run, then two frozen tests from the same state: the mouse stands still on a
+    hole, as in Table 4.5, or repeats its last command (what the holes cost)."""
+    session = chase_escape_session(seed, condition=condition, cycles=cycles, **setting)
+    repeat = copy.deepcopy(session)
+    trace = TestTrace(session.architecture, session.program)
+    test = session.test(test_cycles, observe=trace).performance()
+    return {"test": test, "repeat_on_hole": repeat.test(test_cycles, on_hole="repeat").performance()["global"],
+            "learning_tail": float(np.mean(session.curve[-test_cycles:])), "phases": session.phases, **trace.summary()}
+
+
+def upward_message(*, runs: int = 8, seed: int = 0, scale: float = 1.0, out_dir: Path, progress: bool = True,
+                   n_jobs: int = -1) -> dict[str, Any]:
+    """Chase/Escape with each module's upward bit posted by classifiers of its own (L351).
+
+    Under ``upward="action"`` one classifier proposes a module's command and its bit, so the two
+    are credited together; with separate upward classifiers the switch's reading of a bit can be
+    credited apart from a command it did not execute. Does the holistic switch then beat the
+    monolithic LCS, as in the book (0.933 vs 0.784)? Same seeds, cycles and test as Table 4.5.
+    """
+    from scipy.stats import mannwhitneyu
+
+    test_cycles = _cycles(1000, scale)
+    results, rows, globals_ = {}, [], {}
+    for label, (condition, setting) in UPWARD_CONDITIONS.items():
+        trials = run_trials(upward_message_trial, runs, seed=seed, n_jobs=n_jobs, progress=progress, description=label,
+                            condition=condition, cycles=_cycles(TABLE_4_5_CYCLES[condition], scale),
+                            test_cycles=test_cycles, **setting)
+        globals_[label] = [t["test"]["global"] for t in trials]
+        r = {key: _mean_sd([t["test"].get(key) for t in trials]) for key in ("chase", "escape", "global")}
+        bits = {}
+        for name in trials[0]["bit_1"]:
+            bits[name] = {w: _mean_sd([t["bit_1"][name][w] for t in trials])[0] for w in ("predator", "no predator")}
+        results[label] = {"condition": condition, **setting,
+                          **{k: {"mean": m, "sd": sd} for k, (m, sd) in r.items()},
+                          "learning_cycles": sum(p["cycles"] for p in trials[0]["phases"]),
+                          "learning_tail": _mean_sd([t["learning_tail"] for t in trials])[0],
+                          "holes": _mean_sd([t["holes"] for t in trials])[0],
+                          "repeat_on_hole": _mean_sd([t["repeat_on_hole"] for t in trials])[0], "bit_1": bits}
+        escape = bits.get("escape", {})
+        rows.append([label, results[label]["learning_cycles"], r["chase"][0], r["escape"][0], r["global"][0], r["global"][1],
+                     results[label]["learning_tail"], results[label]["holes"], results[label]["repeat_on_hole"],
+                     escape.get("predator"), escape.get("no predator")])
+    separate = [label for label, (c, s) in UPWARD_CONDITIONS.items() if c == "holistic-switch" and s.get("upward") == "separate"]
+    best = max(separate, key=lambda label: results[label]["global"]["mean"])
+    p_value = float(mannwhitneyu(globals_[best], globals_["monolithic"]).pvalue) if runs > 1 else None
+    headers = ["condition", "learning cycles", "chasing", "escaping", "global (test)", "sd", "global, last learning cycles",
+               "holes (no command)", "global, repeating the last command on a hole", "Escape bit 1, predator",
+               "Escape bit 1, no predator"]
+    files = write_table(out_dir, "upward-message", headers, rows,
+                        f"Chase/Escape, test session of {test_cycles} cycles (learning off), mean over {runs} runs; "
+                        f"the upward bit of each module posted by its own {UPWARD_CLASSIFIERS} classifiers ('separate', taken "
+                        "from the module's 100) or as the tail of the module's action. Book: holistic switch 0.933, monolithic "
+                        f"0.784. Best separate holistic switch vs monolithic: Mann-Whitney p = {_fmt(p_value)}.")
+    return {"experiment": "upward-message", "runs": runs, "seed": seed, "scale": scale, "results": results,
+            "best_separate_holistic": best,
+            "holistic_beats_monolithic": bool(results[best]["global"]["mean"] > results["monolithic"]["global"]["mean"]),
+            "mann_whitney_p": p_value, "files": files}
 
 
 # ---------------------------------------------------------------------- Chase/Feed/Escape (§4.4)
@@ -633,6 +745,7 @@ EXPERIMENTS: dict[str, Callable[..., dict[str, Any]]] = {
     "ics": ics,
     "table-4.5": table_4_5,
     "holistic": holistic_credit,
+    "upward-message": upward_message,
     "cfe": cfe,
     "three-level": three_level,
     "table-5.1": table_5_1,

@@ -12,6 +12,12 @@ upward bit says whether its behaviour's releaser is present ("whether the sendin
 do something", L204) and, while the releaser is present, its move is correct for its behaviour
 (a trainer such as RP-Escape judges moves only while its releaser is present, L363); a switch is
 rewarded when it selects the module under which the highest-priority active behaviour of its subtree lies.
+
+With upward bits posted by classifiers of their own (``Architecture(upward="separate")``) the bits
+and the commands are credited apart. Global reinforcement goes to the commands on the executed
+chain and to the bits every switch on the chain read (``credit="all"``: to every module's command
+and bits); modular reinforcement judges a bit on whether it says the releaser is present, and a
+command (or selection) on the move alone.
 """
 
 from __future__ import annotations
@@ -95,29 +101,40 @@ class Session:
 
     # ------------------------------------------------------------------ reinforcement rules
 
-    def own_reinforcement(self, name: str, decision_or_action: Decision | int | None, move: Move) -> float | None:
-        """A module's modular reinforcement for this cycle (None: nothing to judge)."""
+    def own_reinforcement(self, name: str, decision: Decision, move: Move, *, part: str = "both") -> float | None:
+        """A module's modular reinforcement for this cycle (None: nothing to judge).
+
+        ``part`` is what is judged: ``"both"`` the upward bits and the command (or selection)
+        together, ``"command"`` the command alone, ``"upward"`` the bits alone.
+        """
         arch, program = self.architecture, self.program
+        upward = arch.output_bits(name)[1]
         if arch.is_switch(name):
-            decision = decision_or_action
-            before = move.before
             under = set(arch.behaviours_under(name))
-            target = next((b for b in program.behaviours if b in under and program.active(b, before)), None)
+            target = next((b for b in program.behaviours if b in under and program.active(b, move.before)), None)
+            bits_ok = decision.upward[name] == _wanted_bits(target is not None, upward)
+            if part == "upward":
+                return program.reinforcement(bits_ok)
             if target is None:
                 return None
             ok = target in arch.behaviours_under(decision.selected[name])
-            _, up = arch.split(name, decision.actions[name])
-            ok = ok and up == _wanted_bits(True, arch.output_bits(name)[1])
-            return program.reinforcement(ok)
-        action = decision_or_action.actions[name] if isinstance(decision_or_action, Decision) else decision_or_action
+            return program.reinforcement(ok and (bits_ok or part == "command"))
         behaviour = arch.behaviour(name)
         active = program.active(behaviour, move.before)
-        _, up = arch.split(name, action)
-        upward = arch.output_bits(name)[1]
-        if not active and not upward:
+        bits_ok = decision.upward[name] == _wanted_bits(active, upward)
+        if part == "upward":
+            return program.reinforcement(bits_ok)
+        if not active and (not upward or part == "command"):
             return None
         fits = not active or program.correct(behaviour, move)  # moves are judged only while the releaser is present
-        return program.reinforcement(up == _wanted_bits(active, upward) and fits)
+        return program.reinforcement(fits and (bits_ok or part == "command"))
+
+    def _upward_reinforcement(self, names: Any, decision: Decision, move: Move) -> dict[str, float | None] | None:
+        """Modular reinforcement of the upward classifiers of ``names`` (None: the bits are in the actions)."""
+        if self.architecture.upward != "separate":
+            return None
+        return {n: self.own_reinforcement(n, decision, move, part="upward") for n in names
+                if n in self.architecture.upward_modules}
 
     # ------------------------------------------------------------------ phases
 
@@ -145,14 +162,19 @@ class Session:
         wander = np.random.default_rng(self.seeds.spawn(1)[0])
         arch.frozen.discard(name)
         steady, cycle = False, 0
+        separate = arch.upward == "separate"
         for cycle in range(1, phase.cycles + 1):
-            action = arch.act_alone(name, world.sensors())
-            command, _ = arch.split(name, action)
+            decision = arch.act_alone(name, world.sensors())
+            command = decision.command
             if not self.program.active(behaviour, world.geometry()):
                 command = _wander(world, wander)
             move = world.execute(command)
-            reinforcement = self.own_reinforcement(name, action, move)
-            arch.learn({name: reinforcement})
+            reinforcement = self.own_reinforcement(name, decision, move)
+            if separate:
+                arch.learn({name: self.own_reinforcement(name, decision, move, part="command")},
+                           self._upward_reinforcement((name,), decision, move))
+            else:
+                arch.learn({name: reinforcement})
             correct = reinforcement is not None and reinforcement > 0
             self.curve.append(correct)
             if phase.until_steady is not None and phase.until_steady.update(correct):
@@ -172,28 +194,50 @@ class Session:
             if phase.reinforcement == "global":
                 r = None if verdict is None else program.reinforcement(verdict.correct)
                 reinforcement = {n: r for n in (decision.chain if phase.credit == "chain" else phase.learning)}
+                upward = None
+                if arch.upward == "separate":
+                    read = (phase.learning if phase.credit == "all" else
+                            [c for s in decision.chain if arch.is_switch(s) for c in arch.specs[s]["selects"]])
+                    upward = {n: r for n in read if n in arch.upward_modules}
             else:
                 on_chain = set(decision.chain)
-                reinforcement = {n: self.own_reinforcement(n, decision, move) for n in phase.learning
+                part = "command" if arch.upward == "separate" else "both"
+                reinforcement = {n: self.own_reinforcement(n, decision, move, part=part) for n in phase.learning
                                  if arch.is_switch(n) or n in on_chain}
-            arch.learn(reinforcement)
+                upward = self._upward_reinforcement(phase.learning, decision, move)
+            arch.learn(reinforcement, upward)
             self.curve.append(correct)
             if phase.until_steady is not None and phase.until_steady.update(correct):
                 steady = True
                 break
         self._finish(phase, phase.name, cycle, steady)
 
-    def test(self, cycles: int) -> Tally:
-        """A test session (L219): every module frozen, actions still chosen by strength."""
+    def test(self, cycles: int, *, on_hole: str = "stand",
+             observe: Callable[[Decision, Move], None] | None = None) -> Tally:
+        """A test session (L219): every module frozen, actions still chosen by strength.
+
+        Args:
+            cycles: Length of the test.
+            on_hole: What the mouse does when the acting module has no rule for the situation (a
+                *hole*: no effector message): ``"stand"`` still, as the book's LCS would, or
+                ``"repeat"`` its last command (a measure of what holes cost).
+            observe: Called with every cycle's decision and move (for traces).
+        """
+        if on_hole not in ("stand", "repeat"):
+            raise ValueError(f"Session.test: on_hole={on_hole!r} must be 'stand' or 'repeat'")
         arch, program = self.architecture, self.program
         frozen = set(arch.frozen)
         arch.frozen = set(arch.order)
-        tally = Tally()
+        tally, last = Tally(), None
         for _ in range(cycles):
             decision = arch.act(self.world.sensors())
-            move = self.world.execute(decision.command)
+            command = last if decision.command is None and on_hole == "repeat" else decision.command
+            move = self.world.execute(command)
+            last = command
             verdict = program.judge_move(move)
             arch.learn({})
+            if observe is not None:
+                observe(decision, move)
             if verdict is not None:
                 tally.add(verdict.goal, verdict.correct)
         arch.frozen = frozen

@@ -163,3 +163,44 @@ def test_no_internal_message_reads_as_the_switch_input(stimulus_response, posted
     assert switch.message_list_.messages[switch.message_list_.n_environment:] == posted
     assert selected == {"escape"}  # input 0010 would select chase
     assert isinstance(switch, StimulusResponseLCS) == stimulus_response
+
+
+def test_separate_upward_classifiers_post_the_bit_besides_the_command():
+    arch = build(two_level_switch({"chase": CHASE, "escape": ESCAPE}), upward="separate", n_upward_classifiers=5)
+    assert set(arch.upward_modules) == {"chase", "escape"}
+    chase, chase_up = arch.modules["chase"], arch.upward_modules["chase"]
+    assert (chase.effector_length, chase.n_classifiers) == (4, 15) and (chase_up.effector_length, chase_up.n_classifiers) == (1, 5)
+    assert chase.message_length == chase_up.message_length == 6  # 2 tag + 4 motor bits; input 2 + 3
+    chase.reset(rules=_rules(15, "11" + "#" * 4, "10" + "1111"))  # matches nothing: a hole
+    chase_up.reset(rules=_rules(5, "#" * 6, "10" + "1" + "000"))  # bit 1 whatever the input
+    arch.upward_modules["escape"].reset(rules=_rules(5, "#" * 6, "10" + "0" + "000"))
+    arch.modules["switch"].reset(rules=_rules(20, "0010", "10" + "0" + "0"))  # input 10 -> select chase
+    arch.freeze("chase", "escape", "switch")
+    decision = arch.act(dict.fromkeys(CE, 0))
+    assert decision.upward == {"chase": 1, "escape": 0, "switch": 0}  # sent without a command
+    assert decision.chain == ("switch", "chase") and decision.command is None and decision.actions["chase"] is None
+    arch.learn({})
+
+
+def test_separate_upward_classifiers_are_credited_apart():
+    def strengths(command_r, bit_r):
+        arch = build(two_level_switch({"chase": CHASE, "escape": ESCAPE}), upward="separate", n_upward_classifiers=5)
+        arch.modules["chase"].reset(rules=_rules(15, "#" * 6, "10" + "1111"))
+        arch.upward_modules["chase"].reset(rules=_rules(5, "#" * 6, "10" + "1" + "000"))
+        arch.act(dict.fromkeys(CE, 0))
+        arch.learn({"chase": command_r}, {"chase": bit_r})
+        return arch.modules["chase"].strength_.sum(), arch.upward_modules["chase"].strength_.sum(), arch
+    rewarded_command = strengths(10.0, -15.0)
+    rewarded_bit = strengths(-15.0, 10.0)
+    assert rewarded_command[0] > rewarded_bit[0] and rewarded_command[1] < rewarded_bit[1]
+    arch = rewarded_bit[2]
+    arch.act(dict.fromkeys(CE, 0))
+    with pytest.raises(DescriptionError, match=r"\['switch'\] have no upward classifiers"):
+        arch.learn({}, {"switch": 1.0})
+
+
+@pytest.mark.parametrize("kw, message", [({"upward": "bits"}, "upward='bits' must be 'action' or 'separate'"),
+                                         ({"upward": "separate", "n_upward_classifiers": 19}, "module 'chase'.*2..18")])
+def test_bad_upward_options_are_refused(kw, message):
+    with pytest.raises(DescriptionError, match=message):
+        build(two_level_switch({"chase": CHASE, "escape": ESCAPE}), **kw)

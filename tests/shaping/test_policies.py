@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from shaping.architectures import Architecture, monolithic, three_level_switch, two_level_switch
+from shaping.architectures import Architecture, Decision, monolithic, three_level_switch, two_level_switch
 from shaping.policies import Phase, SteadyStateMonitor, holistic, modular
 from shaping.sessions import Session, Tally
 from shaping.trainers import ChaseEscapeTrainer, ChaseFeedEscapeTrainer
@@ -124,8 +124,39 @@ def test_basic_module_without_its_releaser_is_judged_on_its_upward_bit_only(comm
     session = Session(ChaseEscapeWorld, ChaseEscapeTrainer(judge="intention"), arch, seed=0)
     session.world.reset(seed=0, options={"pose": (100.0, 100.0, 0.0), "predator": False})
     move = session.world.execute(command)
-    r = session.own_reinforcement("escape", command << 1 | bit, move)  # RP-Escape judges moves only while the predator is heard
+    decision = Decision(command, ("escape",), {"escape": command << 1 | bit}, {}, {"escape": bit})
+    r = session.own_reinforcement("escape", decision, move)  # RP-Escape judges moves only while the predator is heard
     assert (r > 0) == (bit == 0)
     session.world.reset(seed=0, options={"pose": (100.0, 100.0, np.pi), "predator": True})
     move = session.world.execute(command)  # lair far behind: neither standing still nor running ahead nears it
-    assert session.own_reinforcement("escape", command << 1 | bit, move) < 0
+    assert session.own_reinforcement("escape", decision, move) < 0
+
+
+@pytest.mark.parametrize("credit, chase_command_learns", [("chain", False), ("all", True)])
+def test_holistic_credit_reaches_every_bit_the_switch_read_when_the_bits_are_separate(credit, chase_command_learns):
+    w = ChaseEscapeWorld()
+    arch = Architecture(two_level_switch({"chase": CHASE, "escape": ESCAPE}), sensors=w.sensor_widths, motor_bits=4,
+                        n_classifiers=30, upward="separate", n_upward_classifiers=10, random_state=0)
+    arch.modules["switch"].reset(rules=[("####", "####", "10" + "1" + "0")] * 30)  # always selects escape
+    before = {n: m.strength_.copy() for n, m in [*arch.modules.items(), *(("up " + k, v) for k, v in arch.upward_modules.items())]}
+    session = Session(ChaseEscapeWorld, ChaseEscapeTrainer(judge="intention"), arch, seed=0)
+    session.train(holistic(arch, 1, credit=credit))
+    after = {n: m.strength_ for n, m in [*arch.modules.items(), *(("up " + k, v) for k, v in arch.upward_modules.items())]}
+    changed = {n for n in before if not np.array_equal(before[n], after[n])}
+    assert {"switch", "escape", "up escape", "up chase"} <= changed  # the chase bit was read, so it is judged
+    assert ("chase" in changed) == chase_command_learns  # its command did not run
+
+
+def test_modular_reinforcement_judges_a_separate_bit_and_command_apart():
+    session = Session(ChaseEscapeWorld, ChaseEscapeTrainer(judge="intention"), switch_architecture(), seed=0)
+    session.world.reset(seed=0, options={"pose": (100.0, 100.0, 0.0), "predator": False})
+    move = session.world.execute(0b0101)
+    wrong_bit = Decision(0b0101, ("escape",), {"escape": 0b0101_1}, {}, {"escape": 1})
+    assert session.own_reinforcement("escape", wrong_bit, move, part="command") is None  # no predator: no move to judge
+    assert session.own_reinforcement("escape", wrong_bit, move, part="upward") < 0
+    assert session.own_reinforcement("escape", wrong_bit, move) < 0
+    session.world.reset(seed=0, options={"pose": (100.0, 100.0, np.pi), "predator": True})
+    move = session.world.execute(0b0101)  # lair far behind: standing still is wrong
+    right_bit = Decision(0b0101, ("escape",), {"escape": 0b0101_1}, {}, {"escape": 1})
+    assert session.own_reinforcement("escape", right_bit, move, part="upward") > 0
+    assert session.own_reinforcement("escape", right_bit, move, part="command") < 0

@@ -8,9 +8,11 @@ import pytest
 from shaping import cli
 from shaping.architectures import three_level_switch
 from shaping.reproductions import (CFE_BASIC, CHASE_FIELDS, EXPERIMENTS, HOLISTIC_VARIANTS, THREE_LEVEL_CONDITIONS,
-                                   PredatorFreeWorld, cfe_architecture, cfe_modular, cfe_session, chase_escape_trial)
+                                   UPWARD_CONDITIONS, PredatorFreeWorld, cfe_architecture, cfe_modular, cfe_session,
+                                   chase_escape_trial, upward_message_trial)
 
-SCALES = {"table-4.2": 0.05, "ics": 0.02, "table-4.5": 0.02, "cfe": 0.01, "three-level": 0.02, "holistic": 0.02, "table-5.1": 0.02, "head-to-head": 0.1}
+SCALES = {"table-4.2": 0.05, "ics": 0.02, "table-4.5": 0.02, "cfe": 0.01, "three-level": 0.02, "holistic": 0.02, "table-5.1": 0.02, "head-to-head": 0.1,
+          "upward-message": 0.02}
 
 
 @pytest.mark.parametrize("name", sorted(EXPERIMENTS))
@@ -104,3 +106,15 @@ def test_every_holistic_setting_changes_the_run_and_the_predator_stays_away():
 def test_an_unknown_condition_is_refused():
     with pytest.raises(ValueError, match="condition='holistic'"):
         chase_escape_trial(0, condition="holistic", cycles=10, test_cycles=10)
+
+
+def test_upward_message_reports_holes_bits_and_the_repeat_test():
+    bits_in_action = chase_escape_trial(2, condition="holistic-switch", cycles=600, test_cycles=200)
+    traced = upward_message_trial(2, condition="holistic-switch", cycles=600, test_cycles=200)
+    assert traced["test"] == bits_in_action["test"]  # the trace and the second test change nothing
+    assert 0 <= traced["holes"] <= 1 and set(traced["bit_1"]) == {"chase", "escape"}
+    assert all(0 <= p <= 1 for b in traced["bit_1"].values() for p in b.values() if p is not None)
+    separate = upward_message_trial(2, condition="holistic-switch", cycles=600, test_cycles=200, upward="separate")
+    assert separate["test"] != traced["test"]
+    assert {c for c, _ in UPWARD_CONDITIONS.values()} == {"monolithic", "holistic-switch", "modular-switch-long",
+                                                          "modular-switch-short"}
