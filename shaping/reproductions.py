@@ -283,12 +283,11 @@ UPWARD_CONDITIONS: dict[str, tuple[str, dict[str, Any]]] = {
     "holistic switch, bits in the action, credit to every module": ("holistic-switch", {"credit": "all"}),
     "holistic switch, separate bits, credit to the chain and the bits it read": ("holistic-switch", {"upward": "separate"}),
     "holistic switch, separate bits, credit to every module": ("holistic-switch", {"upward": "separate", "credit": "all"}),
-    "modular switch long, bits in the action (Table 4.5)": ("modular-switch-long", {}),
     "modular switch long, separate bits": ("modular-switch-long", {"upward": "separate"}),
-    "modular switch short, bits in the action (Table 4.5)": ("modular-switch-short", {}),
     "modular switch short, separate bits": ("modular-switch-short", {"upward": "separate"}),
 }
-"""Conditions of the ``upward-message`` experiment: (Table 4.5 condition, setting of chase_escape_session)."""
+"""Conditions of the ``upward-message`` experiment: (Table 4.5 condition, setting of chase_escape_session).
+The modular switches with the bits in the action are Table 4.5's (the same seeds give the same runs)."""
 
 
 class TestTrace:
