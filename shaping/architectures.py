@@ -25,7 +25,7 @@ default): they are the tail of the module's action, so one classifier proposes t
 the bits, and the two are credited together. ``"separate"``: each module with upward bits has a
 second, small classifier system reading the same input whose actions are the upward bits only, so
 the bits are "a one-bit message to the switch" sent "besides the message directed to motors if
-that is the case" (L351) by classifiers of their own, which can be credited apart from the command.
+that is the case" (L351, L361) by classifiers of their own, which can be credited apart from the command.
 """
 
 from __future__ import annotations
@@ -103,7 +103,7 @@ class Architecture:
             messages), as the book's Ch. 4 architectures are.
         upward: ``"action"`` (upward bits are the tail of a module's action) or ``"separate"``
             (posted by classifiers of their own, ``upward_modules``; module docstring).
-            Non-canonical: the book does not say which (L351).
+            Non-canonical: the book does not say which (L351, L361).
         n_upward_classifiers: With ``upward="separate"``, the population of a module's upward
             classifiers, taken from the module's own: a module of n rules keeps n minus this many
             for its command, so every architecture keeps the same number of rules.

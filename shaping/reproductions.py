@@ -328,7 +328,7 @@ def upward_message_trial(seed: int, *, condition: str, cycles: int, test_cycles:
 
 def upward_message(*, runs: int = 8, seed: int = 0, scale: float = 1.0, out_dir: Path, progress: bool = True,
                    n_jobs: int = -1) -> dict[str, Any]:
-    """Chase/Escape with each module's upward bit posted by classifiers of its own (L351).
+    """Chase/Escape with each module's upward bit posted by classifiers of its own (L351, L361).
 
     Under ``upward="action"`` one classifier proposes a module's command and its bit, so the two
     are credited together; with separate upward classifiers the switch's reading of a bit can be
