@@ -452,3 +452,291 @@ def oscillator(ranked: np.ndarray, variance: np.ndarray):
         if ranked[i] > ranked[best]:
             best = i
     return best, ranked[best], total(variance)
+
+
+# ---------------------------------------------------------------------------------------- the cycle
+# ClassifierSystem.act and .learn run a cycle in two calls, :func:`perform` and :func:`close`, which
+# call the kernels above in the order the Python methods do. Their state is in a few flat arrays:
+#   ints: int64, ``_INT_ROWS`` rows of n: conditions' care masks (2 rows) and values (2), actions,
+#         motor commands, is-effector flags, has-a-# flags;
+#   floats: float64 (7, n): strengths, bid factors, then the five reward-statistics rows;
+#   work: int64: the parameters (W_*), the counters (S_*), then regions (offsets at O_*): the
+#         messages posted for the next cycle and their poster table, this cycle's poster table,
+#         the matched classifiers, the two winner lists, and this cycle's message list;
+#   config: float64: the real parameters (C_*), then the spec^beta bid table;
+#   uniforms: the buffer of ClassifierSystem._uniform, drawn 1,024 at a time and taken from the end
+#         (S_N_UNIFORMS left). A kernel that needs a draw the buffer has not got returns, and
+#         Python refills it and calls again from where it stopped: the Generator is drawn at the
+#         same moments as by the Python methods, so the random stream is the same.
+# A step that draws directly from the Generator (cover detector, cover effector's new rule, GA,
+# auction with |MLI| > 1) is left to Python the same way.
+
+(W_N, W_LENGTH, W_CAPACITY, W_USE_BID_FACTOR, W_INHIBIT, W_SHARE, W_MIN_SAMPLES, W_RECORD, W_TAXED,
+ W_MATCH_EFFECTOR, W_EFFECTOR_SHIFT, W_PAYLOAD_SHIFT, W_PAYLOAD_MASK, W_INTERNAL_HEAD, W_TAG_MASK,
+ W_EFFECTOR_TAG, W_CODE_MASK, W_FULL, W_PERIOD_TRIGGER, W_GA_PERIOD, W_ENERGY_WINDOW, W_GA_MAX_PERIOD,
+ W_N_COMMANDS, W_TABLE_SIZE,
+ S_N_POSTED, S_N_POSTED_INTERNAL, S_N_CURRENT_INTERNAL, S_N_VARIED, S_SINCE_GA, S_N_CYCLES, S_N_UNIFORMS,
+ S_N_ENVIRONMENT, S_N_MESSAGES, S_N_EFFECTOR, S_N_INTERNAL, S_N_EFFECTOR_WINNERS, S_N_INTERNAL_WINNERS,
+ S_N_MUTESPEC,
+ O_NEXT_VALUES, O_NEXT_TABLE, O_CURRENT_TABLE, O_MATCHED, O_EFFECTOR_WINNERS, O_INTERNAL_WINNERS, O_MESSAGES,
+ WORK_HEADER) = range(46)
+(C_BID_COEFFICIENT, C_FLOOR_WEIGHT, C_FLOOR, C_INHIBITION, C_TAX_FACTOR, C_MUTESPEC, C_COVER_PROBABILITY,
+ C_BID_TABLE) = range(8)
+I_CARE, I_VALUE, I_ACTION, I_CODE, I_EFFECTOR, I_HASH, INT_ROWS = 0, 2, 4, 5, 6, 7, 8
+# what perform and close return when Python must act before the cycle can go on
+DONE, REFILL, COVER_DETECTOR, DRAW_AUCTION, COVER_EFFECTOR, RUN_GA = range(6)
+# where close resumes
+STAGE_CREDIT, STAGE_COVER_EFFECTOR, STAGE_GA, STAGE_MUTESPEC = range(4)
+
+
+@njit(cache=True)
+def _take_uniform(work: np.ndarray, uniforms: np.ndarray) -> float:
+    """The next buffered uniform (the caller has checked that one is left)."""
+    left = work[S_N_UNIFORMS] - 1
+    work[S_N_UNIFORMS] = left
+    return uniforms[left]
+
+
+@njit(cache=True)
+def perform(stage: int, learning: bool, compiled: bool, ints: np.ndarray, floats: np.ndarray, work: np.ndarray,
+            config: np.ndarray, uniforms: np.ndarray, hits: np.ndarray):
+    """ClassifierSystem.act after the environment messages are in place: ``(status, command)``.
+
+    Stage 0 builds the message list (MLENV, then what the last cycle posted) and matches it
+    (:func:`match`, again without inhibition when no effector classifier is left); it returns
+    COVER_DETECTOR when the cover detector must run (Python, then stage 1). Stage 1 resolves the
+    conflict (:func:`resolve`) and runs the auction (:func:`roulette` for |MLI| = 1), returning
+    REFILL before a draw the buffer lacks and DRAW_AUCTION when |MLI| > 1 needs fresh draws
+    (Python runs :func:`auction`). Without ``compiled``, the cycle stops after matching (and the
+    cover detector). ``command`` is -1 while none is chosen or none matched.
+    """
+    n = work[W_N]
+    care, value = ints[I_CARE * n : (I_CARE + 2) * n], ints[I_VALUE * n : (I_VALUE + 2) * n]
+    code, is_effector = ints[I_CODE * n : (I_CODE + 1) * n], ints[I_EFFECTOR * n : (I_EFFECTOR + 1) * n]
+    strength, bid_factor = floats[0], floats[1]
+    matched = work[work[O_MATCHED] : work[O_MATCHED] + n]
+    if stage == 0:
+        n_environment, n_posted = work[S_N_ENVIRONMENT], work[S_N_POSTED]
+        messages = work[work[O_MESSAGES] :]
+        messages[n_environment : n_environment + n_posted] = work[work[O_NEXT_VALUES] : work[O_NEXT_VALUES] + n_posted]
+        n_messages = n_environment + n_posted
+        work[S_N_MESSAGES] = n_messages
+        work[S_N_CURRENT_INTERNAL] = work[S_N_POSTED_INTERNAL]
+        size = work[W_TABLE_SIZE]
+        work[work[O_CURRENT_TABLE] : work[O_CURRENT_TABLE] + size] = work[work[O_NEXT_TABLE] : work[O_NEXT_TABLE] + size]
+        inhibit = work[W_INHIBIT] != 0
+        found, n_effector, by_environment = match(messages[:n_messages], n_environment, care, value, is_effector,
+                                                  is_effector >= 0, strength, inhibit, config[C_INHIBITION],
+                                                  hits[:n_messages])
+        if inhibit and n_effector == 0:
+            found, n_effector, by_environment = match(messages[:n_messages], n_environment, care, value,
+                                                      is_effector, is_effector >= 0, strength, False, 0.0,
+                                                      hits[:n_messages])
+        matched[: found.size] = found
+        work[S_N_EFFECTOR], work[S_N_INTERNAL] = n_effector, found.size - n_effector
+        work[S_N_EFFECTOR_WINNERS] = work[S_N_INTERNAL_WINNERS] = 0
+        if learning and not by_environment:
+            return COVER_DETECTOR, -1
+    if not compiled:  # a subclass resolves the conflict or runs the auction its own way
+        return DONE, -1
+    n_effector, n_internal = work[S_N_EFFECTOR], work[S_N_INTERNAL]
+    capacity = work[W_CAPACITY]
+    draws = (n_effector > 1) + (capacity == 1 and n_internal > 1)
+    if work[S_N_UNIFORMS] < draws:
+        return REFILL, -1
+    use_bid_factor, floor = work[W_USE_BID_FACTOR] != 0, config[C_FLOOR_WEIGHT]
+    command = -1
+    effector_winners = work[work[O_EFFECTOR_WINNERS] : work[O_EFFECTOR_WINNERS] + n]
+    if n_effector:
+        uniform = _take_uniform(work, uniforms) if n_effector > 1 else 0.0
+        command, winners = resolve(matched[:n_effector], code, strength, bid_factor, config[C_BID_COEFFICIENT],
+                                   use_bid_factor, floor, uniform)
+        effector_winners[: winners.size] = winners
+        work[S_N_EFFECTOR_WINNERS] = winners.size
+    internal = matched[n_effector : n_effector + n_internal]
+    internal_winners = work[work[O_INTERNAL_WINNERS] : work[O_INTERNAL_WINNERS] + n]
+    if n_internal <= capacity:
+        internal_winners[:n_internal] = internal
+        work[S_N_INTERNAL_WINNERS] = n_internal
+    elif capacity == 1:
+        internal_winners[0] = internal[roulette(internal, strength, bid_factor, config[C_BID_COEFFICIENT],
+                                                use_bid_factor, floor, _take_uniform(work, uniforms))]
+        work[S_N_INTERNAL_WINNERS] = 1
+    else:
+        return DRAW_AUCTION, command
+    return DONE, command
+
+
+@njit(cache=True)
+def _post(work: np.ndarray, action: np.ndarray, winners: np.ndarray, internal: bool, n_values: int,
+          n_table: int) -> tuple:
+    """Append the distinct messages of ``winners`` (ascending, as ``np.unique``) and their posters
+    (in the winners' order) to the next cycle's values and poster table; ``(n_values, n_table)``."""
+    values, table = work[work[O_NEXT_VALUES] :], work[work[O_NEXT_TABLE] :]
+    mask, head = work[W_PAYLOAD_MASK], work[W_INTERNAL_HEAD]
+    one = winners.size == 1 or (not internal and work[W_EFFECTOR_SHIFT] == 0)
+    last = -1
+    while True:  # the smallest message above ``last``, then its posters
+        message = -1
+        for w in winners:
+            m = (action[w] & mask) | head if internal else action[w]
+            if m > last and (message < 0 or m < message):
+                message = m
+            if one:
+                break
+        if message < 0:
+            return n_values, n_table
+        values[n_values] = message
+        n_values += 1
+        for w in winners:
+            m = (action[w] & mask) | head if internal else action[w]
+            if one or m == message:
+                table[n_table] = w
+                n_table += 1
+        table[n_values] = n_table  # offsets are rewritten below once the number of messages is known
+        last = message
+        if one:
+            return n_values, n_table
+
+
+@njit(cache=True)
+def post(work: np.ndarray, action: np.ndarray) -> None:
+    """The next cycle's MLI (this cycle's internal winners) and MLEFF (its effector winners, when
+    they are matched), each message once with its posters: ClassifierSystem._post in the table
+    format of :func:`bucket_brigade` (offsets first, relative to the table's start)."""
+    n_internal_winners, n_effector_winners = work[S_N_INTERNAL_WINNERS], work[S_N_EFFECTOR_WINNERS]
+    internal = work[work[O_INTERNAL_WINNERS] : work[O_INTERNAL_WINNERS] + n_internal_winners]
+    effector = work[work[O_EFFECTOR_WINNERS] : work[O_EFFECTOR_WINNERS] + n_effector_winners]
+    if work[W_MATCH_EFFECTOR] == 0:
+        effector = effector[:0]
+    # posters go to a scratch area after the offsets' room, then the table is laid out in place
+    n_max = internal.size + effector.size
+    base = n_max + 1
+    n_values, n_table = _post(work, action, internal, True, 0, base)
+    work[S_N_POSTED_INTERNAL] = n_values
+    n_values, n_table = _post(work, action, effector, False, n_values, n_table)
+    work[S_N_POSTED] = n_values
+    table = work[work[O_NEXT_TABLE] :]
+    # table[1 .. n_values] hold each message's end in the scratch layout: shift to n_values + 1
+    shift = base - (n_values + 1)
+    for j in range(n_values + 1, n_table - shift):
+        table[j] = table[j + shift]
+    for j in range(n_values, 0, -1):
+        table[j] = table[j] - shift
+    table[0] = n_values + 1
+
+
+@njit(cache=True)
+def drop_posters(table: np.ndarray, n_posted: int, rows: np.ndarray) -> None:
+    """Remove the rewritten classifiers ``rows`` from a poster table in place (a replaced
+    classifier can no longer be paid); a message whose posters are all gone keeps its place."""
+    out = lo = table[0]
+    for j in range(n_posted):
+        hi = table[j + 1]
+        for q in range(lo, hi):
+            p = table[q]
+            kept = True
+            for r in rows:
+                kept &= p != r
+            if kept:
+                table[out] = p
+                out += 1
+        table[j + 1] = out
+        lo = hi
+
+
+@njit(cache=True)
+def _bit_count(x: int) -> int:
+    count = 0
+    while x:
+        count += x & 1
+        x >>= 1
+    return count
+
+
+@njit(cache=True)
+def close(stage: int, reinforcement: float, reinforced: bool, discover: bool, ints: np.ndarray,
+          floats: np.ndarray, work: np.ndarray, config: np.ndarray, uniforms: np.ndarray, hits: np.ndarray,
+          energy_values: np.ndarray, energy_times: np.ndarray, energy_state: np.ndarray) -> int:
+    """ClassifierSystem.learn from ``stage``: returns ``8 * stage to resume + status``.
+
+    STAGE_CREDIT: :func:`credit` when ``reinforced``, then :func:`post`; the cycle is counted.
+    With ``discover`` and reinforcement the rule discovery of ClassifierSystem._discover_rules
+    follows. STAGE_COVER_EFFECTOR: the cover effector's draw; COVER_EFFECTOR when a command is
+    missing (Python makes the rule). STAGE_GA: RUN_GA when the GA is due (Python runs it).
+    STAGE_MUTESPEC: :func:`oscillator`, the three weakest (a stable argsort's first three) and
+    :func:`specialise`. REFILL comes before a draw the buffer lacks.
+    """
+    n = work[W_N]
+    care, value = ints[I_CARE * n : (I_CARE + 2) * n], ints[I_VALUE * n : (I_VALUE + 2) * n]
+    action, code = ints[I_ACTION * n : (I_ACTION + 1) * n], ints[I_CODE * n : (I_CODE + 1) * n]
+    is_effector, has_hash = ints[I_EFFECTOR * n : (I_EFFECTOR + 1) * n], ints[I_HASH * n : (I_HASH + 1) * n]
+    strength, bid_factor, statistics = floats[0], floats[1], floats[2:]
+    use_bid_factor = work[W_USE_BID_FACTOR] != 0
+    if stage == STAGE_CREDIT:
+        if reinforced:
+            effector_winners = work[work[O_EFFECTOR_WINNERS] : work[O_EFFECTOR_WINNERS] + work[S_N_EFFECTOR_WINNERS]]
+            internal_winners = work[work[O_INTERNAL_WINNERS] : work[O_INTERNAL_WINNERS] + work[S_N_INTERNAL_WINNERS]]
+            table = work[work[O_CURRENT_TABLE] : work[O_CURRENT_TABLE] + work[W_TABLE_SIZE]]
+            work[S_N_VARIED] += credit(strength, effector_winners, internal_winners, bid_factor,
+                                       config[C_BID_COEFFICIENT], use_bid_factor, hits[: work[S_N_MESSAGES]],
+                                       work[S_N_ENVIRONMENT], table, reinforcement, work[W_SHARE] != 0,
+                                       statistics, has_hash, work[W_MIN_SAMPLES], work[W_RECORD] != 0,
+                                       config[C_TAX_FACTOR], work[W_TAXED] != 0)
+        post(work, action)
+        work[S_N_CYCLES] += 1
+        if not (reinforced and discover):
+            return DONE
+        stage = STAGE_COVER_EFFECTOR
+    if stage == STAGE_COVER_EFFECTOR:
+        if work[S_N_UNIFORMS] == 0:
+            return 8 * stage + REFILL
+        if _take_uniform(work, uniforms) < config[C_COVER_PROBABILITY]:
+            inhibit = work[W_INHIBIT] != 0
+            missing = missing_commands(is_effector, code, strength, inhibit,
+                                       config[C_INHIBITION] if inhibit else 0.0, work[W_N_COMMANDS])
+            if missing.size:
+                return 8 * STAGE_GA + COVER_EFFECTOR
+        stage = STAGE_GA
+    if stage == STAGE_GA:
+        since = work[S_SINCE_GA] = work[S_SINCE_GA] + 1
+        if work[W_PERIOD_TRIGGER]:
+            due = since >= work[W_GA_PERIOD]
+        else:
+            due = energy_steady_state(strength, work[W_ENERGY_WINDOW], energy_values, energy_times, energy_state)
+            due = due or (work[W_GA_MAX_PERIOD] >= 0 and since >= work[W_GA_MAX_PERIOD])
+        if due:
+            return 8 * STAGE_MUTESPEC + RUN_GA
+    if work[W_RECORD] == 0:
+        return DONE
+    parent, variance, total_variance = oscillator(statistics[4], statistics[3])
+    if variance <= 0.0 or variance < config[C_MUTESPEC] * total_variance / work[S_N_VARIED]:
+        return DONE
+    if work[S_N_UNIFORMS] == 0:
+        return 8 * STAGE_MUTESPEC + REFILL
+    weakest = np.full(3, -1)  # the first three of a stable argsort: ties go to the lower index
+    for i in range(n):
+        s = strength[i]
+        for q in range(3):
+            if weakest[q] < 0 or s < strength[weakest[q]]:
+                for p in range(2, q, -1):
+                    weakest[p] = weakest[p - 1]
+                weakest[q] = i
+                break
+    rows = np.empty(2, dtype=np.int64)
+    n_rows = 0
+    for q in range(3):
+        if n_rows < 2 and weakest[q] >= 0 and weakest[q] != parent:
+            rows[n_rows] = weakest[q]
+            n_rows += 1
+    rows = rows[:n_rows]
+    work[S_N_VARIED] -= specialise(parent, _take_uniform(work, uniforms), rows, work[W_LENGTH], value, strength,
+                                   action, care, work[W_PAYLOAD_SHIFT], work[W_TAG_MASK], work[W_EFFECTOR_TAG],
+                                   work[W_EFFECTOR_SHIFT], work[W_CODE_MASK], work[W_FULL], is_effector, code,
+                                   has_hash, statistics)
+    if use_bid_factor:
+        for r in rows:
+            bid_factor[r] = config[C_BID_TABLE + _bit_count(care[r]) + _bit_count(care[r + n])]
+    drop_posters(work[work[O_NEXT_TABLE] :], work[S_N_POSTED], rows)
+    work[S_N_MUTESPEC] += 1
+    return DONE

@@ -40,6 +40,10 @@ _EMPTY = np.zeros(0, dtype=np.int64)
 FORMAT_VERSION = 1
 """Version of the data written by :meth:`ClassifierSystem.to_dict`."""
 _WEIGHT_FLOOR = 1e-6  # selection weight of a classifier whose bid is <= 0 (§2.3, proposed)
+_UNIFORM_BLOCK = 1024  # uniforms drawn at a time for _uniform: one Generator call costs ~1 us
+_CYCLE_METHODS = ("cover_detector", "resolve_conflict", "auction", "cover_effector", "energy_steady_state", "ga",
+                  "mutespec", "_discover_rules")
+"""Procedures the compiled cycle runs itself unless a subclass overrides them."""
 
 
 def specificity_powers(n_bits: int, coefficient: float, exponent: float) -> np.ndarray:
@@ -267,7 +271,6 @@ class ClassifierSystem(BaseEstimator):
         self._validate()
         k, n = self.message_length, self.n_classifiers
         self.rng_ = np.random.default_rng(self.random_state)
-        self._uniforms: list[float] = []
         self._full = (1 << k) - 1
         self._payload_shift = k - self.tag_length
         self._payload_mask = (1 << self._payload_shift) - 1
@@ -287,33 +290,43 @@ class ClassifierSystem(BaseEstimator):
             care = np.array([[p[0][0] for p in parsed], [p[1][0] for p in parsed]], dtype=np.int64)
             value = np.array([[p[0][1] for p in parsed], [p[1][1] for p in parsed]], dtype=np.int64)
             action = np.array([p[2] for p in parsed], dtype=np.int64)
-        self._care = care.reshape(-1).copy()  # flat: condition c of classifier i at c * n + i
-        self._value = value.reshape(-1).copy()
+        # the population in two arrays the cycle's kernels take whole (layout in shaping._kernels)
+        K = _kernels
+        self._ints = np.zeros(K.INT_ROWS * n, dtype=np.int64)
+        self._care = self._ints[K.I_CARE * n : (K.I_CARE + 2) * n]  # flat: condition c of classifier i at c * n + i
+        self._value = self._ints[K.I_VALUE * n : (K.I_VALUE + 2) * n]
         self.care_ = self._care.reshape(2, n)
         self.value_ = self._value.reshape(2, n)
-        self.action_ = action
-        self.strength_ = np.full(n, float(self.initial_strength))
-        self._is_effector = np.zeros(n, dtype=bool)
+        self.care_[:], self.value_[:] = care, value
+        self.action_ = self._ints[K.I_ACTION * n : (K.I_ACTION + 1) * n]
+        self.action_[:] = action
+        self._effector_code = self._ints[K.I_CODE * n : (K.I_CODE + 1) * n]
+        self._is_effector = self._ints[K.I_EFFECTOR * n : (K.I_EFFECTOR + 1) * n]
+        self._has_hash = self._ints[K.I_HASH * n : (K.I_HASH + 1) * n]
         self._everyone = np.ones(n, dtype=bool)  # the mask of matching without inhibition
-        self._effector_code = np.zeros(n, dtype=np.int64)
-        self._bid_factor = np.full(n, float(self.bid_coefficient))
+        self._floats = np.zeros((7, n))
+        self.strength_, self._bid_factor = self._floats[0], self._floats[1]
+        self.strength_[:] = float(self.initial_strength)
+        self._bid_factor[:] = float(self.bid_coefficient)
         self._bid_table = specificity_powers(2 * k, self.bid_coefficient, self.bid_specificity_exponent)
-        self._has_hash = np.zeros(n, dtype=bool)
         # per classifier: rewards received, their sum, sum of squares, variance, variance ranked by mutespec
-        self._reward_statistics = np.zeros((5, n))
+        self._reward_statistics = self._floats[2:]
         self._reward_count, _, _, self._reward_var, self._mutespec_var = self._reward_statistics  # row views
-        self._n_varied = 0  # classifiers with two or more rewards
+        self._work = np.zeros(0, dtype=np.int64)
+        self._layout(n_environment=4)
+        self._config = np.zeros(K.C_BID_TABLE + self._bid_table.size)
+        self._config[K.C_BID_TABLE :] = self._bid_table
+        self._configure()
+        self._uniforms = np.zeros(_UNIFORM_BLOCK + 8)  # the buffer of _uniform (see _refill)
         self._refresh(np.arange(n))
-        self._posted: tuple[list[int], list[list[int]], int] = ([], [], 0)  # MLI and MLEFF for the next cycle
-        self.message_list_: MessageList | None = None
-        self.match_set_: MatchSet | None = None
-        self._pending: tuple | None = None
+        self._lazy = False  # message_list_, match_set_ and winners_ are built when read (see act)
+        self._message_list: MessageList | None = None
+        self._match_set: MatchSet | None = None
+        self._winners: tuple[np.ndarray, np.ndarray] | None = None
+        self._pending = False
         self._restart_energy_window()
-        self._since_ga = 0
-        self.n_cycles_ = 0
         self.ga_cycles_: list[int] = []
         self.n_covered_ = 0
-        self.n_mutespec_ = 0
         return self
 
     def _validate(self) -> None:
@@ -382,12 +395,80 @@ class ClassifierSystem(BaseEstimator):
         self._rewritten(rows)
 
     def _rewritten(self, rows: np.ndarray) -> None:
-        """After :func:`shaping._kernels.write`: bid factors, and replaced classifiers leave the posters."""
+        """After :func:`shaping._kernels.write`: bid factors, and replaced classifiers leave the posters
+        (of this cycle's message list while a cycle is open, else of the next cycle's)."""
         self._refresh_bid_factors(rows)
-        gone = set(rows.tolist())
-        posters = self._posted[1]
-        if any(gone.intersection(p) for p in posters):  # a replaced classifier can no longer be paid
-            posters[:] = [[i for i in p if i not in gone] for p in posters]
+        K, work = _kernels, self._work
+        if self._pending:
+            _kernels.drop_posters(work[work[K.O_CURRENT_TABLE] :], work[K.S_N_MESSAGES] - work[K.S_N_ENVIRONMENT], rows)
+            if self._message_list is not None:  # keep a message list already read in step
+                gone = set(rows.tolist())
+                self._message_list.posters[:] = [[i for i in p if i not in gone] for p in self._message_list.posters]
+        else:
+            _kernels.drop_posters(work[work[K.O_NEXT_TABLE] :], work[K.S_N_POSTED], rows)
+
+    def _layout(self, n_environment: int) -> None:
+        """Lay out the work array (see :mod:`shaping._kernels`) with room for ``n_environment``
+        sensor messages, keeping its content, and the ``hits`` buffer of matching to fit."""
+        K, n = _kernels, self.n_classifiers
+        sizes = (n, 2 * n + 2, 2 * n + 2, n, n, n, n_environment + n)
+        offsets = np.cumsum((K.WORK_HEADER, *sizes[:-1]))
+        work = np.zeros(offsets[-1] + sizes[-1], dtype=np.int64)
+        work[: self._work.size] = self._work
+        (work[K.O_NEXT_VALUES], work[K.O_NEXT_TABLE], work[K.O_CURRENT_TABLE], work[K.O_MATCHED],
+         work[K.O_EFFECTOR_WINNERS], work[K.O_INTERNAL_WINNERS], work[K.O_MESSAGES]) = offsets
+        work[K.W_N], work[K.W_TABLE_SIZE] = n, 2 * n + 2
+        if not self._work.size:
+            work[work[K.O_NEXT_TABLE]] = work[work[K.O_CURRENT_TABLE]] = 1  # no messages posted yet
+        self._work, self._n_environment_room = work, n_environment
+        self._hits = np.zeros((n_environment + n, 2 * n), dtype=bool)
+
+    def _configure(self) -> None:
+        """Copy the parameters the cycle reads into the work and config arrays (see :meth:`set_params`)."""
+        K, work, config = _kernels, self._work, self._config
+        work[K.W_LENGTH], work[K.W_CAPACITY] = self.message_length, self.message_list_length
+        work[K.W_USE_BID_FACTOR], work[K.W_INHIBIT] = self._use_bid_factor, self.inhibition_threshold is not None
+        work[K.W_SHARE], work[K.W_MIN_SAMPLES] = self.share_reinforcement, self.mutespec_min_samples
+        work[K.W_RECORD], work[K.W_TAXED] = self.mutespec_threshold is not None, bool(self.life_tax)
+        work[K.W_MATCH_EFFECTOR], work[K.W_EFFECTOR_SHIFT] = self.match_effector_messages, self._effector_shift
+        work[K.W_PAYLOAD_SHIFT], work[K.W_PAYLOAD_MASK] = self._payload_shift, self._payload_mask
+        work[K.W_INTERNAL_HEAD], work[K.W_TAG_MASK] = self._internal_head, (1 << self.tag_length) - 1
+        work[K.W_EFFECTOR_TAG], work[K.W_CODE_MASK] = self.effector_tag, (1 << self.effector_length) - 1
+        work[K.W_FULL], work[K.W_PERIOD_TRIGGER] = self._full, self.ga_trigger == "period"
+        work[K.W_GA_PERIOD], work[K.W_ENERGY_WINDOW] = self.ga_period, self.energy_window
+        work[K.W_GA_MAX_PERIOD] = -1 if self.ga_max_period is None else self.ga_max_period
+        work[K.W_N_COMMANDS] = 1 << self.effector_length
+        config[K.C_BID_COEFFICIENT], config[K.C_FLOOR_WEIGHT] = self.bid_coefficient, self._floor_weight
+        config[K.C_FLOOR], config[K.C_TAX_FACTOR] = _WEIGHT_FLOOR, 1.0 - self.life_tax
+        config[K.C_INHIBITION] = 0.0 if self.inhibition_threshold is None else self.inhibition_threshold
+        config[K.C_MUTESPEC] = 0.0 if self.mutespec_threshold is None else self.mutespec_threshold
+        config[K.C_COVER_PROBABILITY] = self.cover_effector_probability
+        self._compiled = not any(getattr(type(self), name) is not getattr(ClassifierSystem, name)
+                                 for name in _CYCLE_METHODS)
+
+    def set_params(self, **params: Any) -> "ClassifierSystem":
+        """Set parameters (scikit-learn's); on a reset system the next cycle uses them."""
+        super().set_params(**params)
+        if hasattr(self, "_work"):
+            self._configure()
+        return self
+
+    def _counter(index: int, doc: str) -> property:  # noqa: N805 (a helper of the class body)
+        def get(self) -> int:
+            if not hasattr(self, "_work"):
+                raise AttributeError(doc)
+            return int(self._work[index])
+
+        def put(self, value: int) -> None:
+            self._work[index] = value
+
+        return property(get, put, doc=doc)
+
+    n_cycles_ = _counter(_kernels.S_N_CYCLES, "Cycles completed.")
+    n_mutespec_ = _counter(_kernels.S_N_MUTESPEC, "Mutespec applications.")
+    _n_varied = _counter(_kernels.S_N_VARIED, "Classifiers with two or more rewards.")
+    _since_ga = _counter(_kernels.S_SINCE_GA, "Cycles since the last GA call.")
+    del _counter
 
     def _check_initialised(self) -> None:
         if not hasattr(self, "strength_"):
@@ -409,24 +490,87 @@ class ClassifierSystem(BaseEstimator):
         """
         if not hasattr(self, "strength_"):
             self.reset()
-        if self._pending is not None:
+        if self._pending:
             raise MessageError(f"{type(self).__name__}.act: the previous cycle was not closed by learn()")
-        posted, posters, n_internal = self._posted
-        message_list = MessageList(self._environment_messages(messages), posted, posters, n_internal)
-        inhibit = self.inhibition_threshold is not None  # inhibition() inside the match kernel
-        match_set, by_environment = self._match(message_list, None, inhibit)
-        if inhibit and match_set.effector.size == 0:
-            # inhibition must not leave the effectors without a proposal: weak classifiers stand in
-            match_set, by_environment = self._match(message_list, None)
-        if learning and not by_environment:  # no active classifier is matched by MLENV alone
-            self.cover_detector(match_set)
-        action, effector_winners = self.resolve_conflict(match_set)
-        internal_winners = self.auction(match_set)
-        self.message_list_ = message_list
-        self.match_set_ = match_set
-        self.winners_ = (effector_winners, internal_winners)
-        self._pending = (match_set, effector_winners, internal_winners)
-        return action
+        K, work = _kernels, self._work
+        if type(messages) is int and 0 <= messages <= self._full:
+            work[work[K.O_MESSAGES]] = messages
+            work[K.S_N_ENVIRONMENT] = 1
+        else:
+            values = self._environment_messages(messages)
+            if len(values) > self._n_environment_room:
+                self._layout(n_environment=len(values))
+                work = self._work
+            work[work[K.O_MESSAGES] : work[K.O_MESSAGES] + len(values)] = values
+            work[K.S_N_ENVIRONMENT] = len(values)
+        self._lazy, self._message_list, self._match_set, self._winners = True, None, None, None
+        self._pending = True  # from here a rewritten classifier leaves this cycle's posters
+        compiled, arrays = self._compiled, (self._ints, self._floats, work, self._config, self._uniforms, self._hits)
+        status, command = _kernels.perform(0, learning, compiled, *arrays)
+        if status == K.COVER_DETECTOR:  # no active classifier is matched by MLENV alone
+            self.cover_detector(self.match_set_)
+            if compiled:
+                matched = np.concatenate((self._match_set.effector, self._match_set.internal))
+                work[work[K.O_MATCHED] : work[K.O_MATCHED] + matched.size] = matched
+                work[K.S_N_EFFECTOR], work[K.S_N_INTERNAL] = self._match_set.effector.size, self._match_set.internal.size
+                status, command = _kernels.perform(1, learning, compiled, *arrays)
+        if status == K.REFILL:
+            self._refill()
+            status, command = _kernels.perform(1, learning, compiled, *arrays)
+        if status == K.DRAW_AUCTION:  # |MLI| > 1 draws from the Generator itself
+            self._post_winners(internal=self.auction(self.match_set_))
+        if not compiled:
+            action, effector_winners = self.resolve_conflict(self.match_set_)
+            self._post_winners(effector_winners, self.auction(self._match_set))
+            command = -1 if action is None else action
+        return None if command < 0 else command
+
+    def _post_winners(self, effector: np.ndarray | None = None, internal: np.ndarray | None = None) -> None:
+        """Record winners chosen in Python where the compiled cycle keeps them."""
+        K, work = _kernels, self._work
+        for winners, offset, count in ((effector, K.O_EFFECTOR_WINNERS, K.S_N_EFFECTOR_WINNERS),
+                                       (internal, K.O_INTERNAL_WINNERS, K.S_N_INTERNAL_WINNERS)):
+            if winners is not None:
+                work[work[offset] : work[offset] + winners.size] = winners
+                work[count] = winners.size
+
+    @property
+    def message_list_(self) -> MessageList | None:
+        """The message list matched by the last :meth:`act` (built when first read)."""
+        if self._message_list is None and self._lazy:
+            K, work = _kernels, self._work
+            n_environment, n_messages = int(work[K.S_N_ENVIRONMENT]), int(work[K.S_N_MESSAGES])
+            values = work[work[K.O_MESSAGES] : work[K.O_MESSAGES] + n_messages].tolist()
+            table = work[work[K.O_CURRENT_TABLE] :]
+            posters = [table[table[j] : table[j + 1]].tolist() for j in range(n_messages - n_environment)]
+            self._message_list = MessageList(values[:n_environment], values[n_environment:], posters,
+                                             int(work[K.S_N_CURRENT_INTERNAL]))
+        return self._message_list
+
+    @property
+    def match_set_(self) -> MatchSet | None:
+        """The match set of the last :meth:`act` (built when first read; the cover detector may
+        change it before :meth:`learn`, which then uses its ``hits``)."""
+        if self._match_set is None and self._lazy:
+            K, work = _kernels, self._work
+            message_list = self.message_list_
+            start, n_effector, n_internal = work[K.O_MATCHED], work[K.S_N_EFFECTOR], work[K.S_N_INTERNAL]
+            self._match_set = MatchSet(message_list, self._hits[: len(message_list)].copy(),
+                                       work[start : start + n_effector].copy(),
+                                       work[start + n_effector : start + n_effector + n_internal].copy())
+        return self._match_set
+
+    @property
+    def winners_(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(effector, internal)`` winners of the last :meth:`act` (built when first read)."""
+        if self._winners is None:
+            if not self._lazy:
+                raise AttributeError("winners_: no cycle has run")
+            K, work = _kernels, self._work
+            self._winners = tuple(work[work[offset] : work[offset] + work[count]].copy()
+                                  for offset, count in ((K.O_EFFECTOR_WINNERS, K.S_N_EFFECTOR_WINNERS),
+                                                        (K.O_INTERNAL_WINNERS, K.S_N_INTERNAL_WINNERS)))
+        return self._winners
 
     def _environment_messages(self, messages: int | Sequence[int] | np.ndarray) -> list[int]:
         """The environment messages as a list of ints, checked to be k-bit integers."""
@@ -489,9 +633,20 @@ class ClassifierSystem(BaseEstimator):
 
     def _uniform(self) -> float:
         """A uniform draw in [0, 1) from ``rng_``, buffered because one Generator call costs ~1 us."""
-        if not self._uniforms:
-            self._uniforms = self.rng_.random(1024).tolist()
-        return self._uniforms.pop()
+        K, work = _kernels, self._work
+        if not work[K.S_N_UNIFORMS]:
+            self._refill()
+        work[K.S_N_UNIFORMS] -= 1
+        return float(self._uniforms[work[K.S_N_UNIFORMS]])
+
+    def _refill(self) -> None:
+        """Draw the next block of the uniform buffer, which is taken from the end: the block goes
+        before the draws still left, so they come first (a kernel asks for it ahead of a pair of
+        draws with no other use of the Generator between them: the stream is the same)."""
+        left = int(self._work[_kernels.S_N_UNIFORMS])
+        self._uniforms[_UNIFORM_BLOCK : _UNIFORM_BLOCK + left] = self._uniforms[:left].copy()
+        self._uniforms[:_UNIFORM_BLOCK] = self.rng_.random(_UNIFORM_BLOCK)
+        self._work[_kernels.S_N_UNIFORMS] = _UNIFORM_BLOCK + left
 
     def _roulette(self, classifiers: np.ndarray) -> int:
         """Position in ``classifiers`` drawn with probability proportional to max(bid, floor).
@@ -545,29 +700,35 @@ class ClassifierSystem(BaseEstimator):
                 and keeps performing, but no strength, tax or rule changes.
 
         :meth:`bucket_brigade` (effector then internal winners), :meth:`reinforce` (effector
-        winners) and :meth:`tax` run as one kernel call, :func:`shaping._kernels.credit`, which
-        calls the kernels those methods call.
+        winners), :meth:`tax`, the posting of the next cycle's messages and rule discovery run in
+        :func:`shaping._kernels.close`, which calls the kernels those methods call and stops
+        where Python must draw (see :meth:`act`).
         """
-        if self._pending is None:
+        if not self._pending:
             raise MessageError(f"{type(self).__name__}.learn: no cycle is open; call act() first")
-        match_set, effector_winners, internal_winners = self._pending
-        self._pending = None
-        if reinforcement is not None:
+        self._pending = False
+        reinforced = reinforcement is not None
+        if reinforced:
             reinforcement = float(reinforcement)
             if not math.isfinite(reinforcement):
                 raise MessageError(f"learn: reinforcement must be finite, got {reinforcement}")
-            # bucket_brigade(match_set, effector + internal winners), reinforce(reinforcement,
-            # effector_winners) and tax() in one kernel call (the same kernels those methods use)
-            posters = self._poster_table(match_set.message_list)
-            self._n_varied += _kernels.credit(
-                self.strength_, effector_winners, internal_winners, self._bid_factor, self.bid_coefficient,
-                self._use_bid_factor, match_set.hits, match_set.message_list.n_environment, posters,
-                reinforcement, self.share_reinforcement, self._reward_statistics, self._has_hash,
-                self.mutespec_min_samples, self.mutespec_threshold is not None, 1.0 - self.life_tax,
-                bool(self.life_tax))
-        self._posted = self._post(internal_winners, effector_winners if self.match_effector_messages else _EMPTY)
-        self.n_cycles_ += 1
-        if reinforcement is not None:
+        K, compiled = _kernels, self._compiled
+        hits = self._hits if self._match_set is None else self._match_set.hits
+        if compiled and self._energy_window[0].shape[1] < 2 * self.energy_window + 2:
+            self._fit_energy_window()
+        code = _kernels.close(K.STAGE_CREDIT, reinforcement if reinforced else 0.0, reinforced, compiled, self._ints,
+                              self._floats, self._work, self._config, self._uniforms, hits, *self._energy_window)
+        while code != K.DONE:
+            status = code & 7
+            if status == K.REFILL:
+                self._refill()
+            elif status == K.COVER_EFFECTOR:
+                self._cover_command()
+            else:
+                self.ga()
+            code = _kernels.close(code >> 3, 0.0, True, True, self._ints, self._floats, self._work, self._config,
+                                  self._uniforms, hits, *self._energy_window)
+        if reinforced and not compiled:
             self._discover_rules()
 
     def step(self, messages: int | Sequence[int] | np.ndarray, execute: Callable[[int | None], float | None], *,
@@ -625,33 +786,6 @@ class ClassifierSystem(BaseEstimator):
         if self.life_tax:
             _kernels.scale(self.strength_, 1.0 - self.life_tax)
 
-    def _post(self, internal_winners: np.ndarray, effector_winners: np.ndarray) -> tuple[list[int], list[list[int]], int]:
-        """The next cycle's MLI and MLEFF, each message kept once with the list of its posters.
-
-        An internal message carries ``internal_tag`` whatever its classifier's action tag says
-        (the tag tells environment messages from classifier-made ones, L361): an action whose
-        tag bits crossover or mutation turned into the environment tag cannot forge a sensor
-        message.
-        """
-        values: list[int] = []
-        posters: list[list[int]] = []
-        for winners in (internal_winners, effector_winners):
-            internal = winners is internal_winners
-            if winners.size == 1 or (winners.size and not internal and self._effector_shift == 0):
-                message = int(self.action_[winners[0]])  # effector winners share the command: one message
-                values.append((message & self._payload_mask) | self._internal_head if internal else message)
-                posters.append(winners.tolist())
-            elif winners.size:
-                messages = self.action_[winners]
-                if internal:
-                    messages = (messages & self._payload_mask) | self._internal_head
-                distinct, which = np.unique(messages, return_inverse=True)
-                values.extend(distinct.tolist())
-                posters.extend(winners[which == j].tolist() for j in range(distinct.size))
-            if internal:
-                n_internal = len(values)
-        return values, posters, n_internal
-
     # ------------------------------------------------------------------ rule discovery
 
     def _discover_rules(self) -> None:
@@ -674,15 +808,19 @@ class ClassifierSystem(BaseEstimator):
         (:func:`shaping._kernels.energy_steady_state`), equal to :func:`is_steady_state` on the
         recorded energies.
         """
-        values, times, state = self._energy_window
-        if values.shape[1] < 2 * self.energy_window + 2:  # energy_window raised by set_params mid-run
-            order = [(state[1 + 2 * q] + np.arange(state[2 + 2 * q])) % values.shape[1] for q in (0, 1)]
-            self._restart_energy_window(n_energies=int(state[0]))
-            for q in (0, 1):
-                self._energy_window[0][q, : order[q].size] = values[q, order[q]]
-                self._energy_window[1][q, : order[q].size] = times[q, order[q]]
-                self._energy_window[2][2 + 2 * q] = order[q].size
+        if self._energy_window[0].shape[1] < 2 * self.energy_window + 2:
+            self._fit_energy_window()
         return _kernels.energy_steady_state(self.strength_, self.energy_window, *self._energy_window)
+
+    def _fit_energy_window(self) -> None:
+        """Larger rings for an ``energy_window`` raised mid-run, the queues kept in order."""
+        values, times, state = self._energy_window
+        order = [(state[1 + 2 * q] + np.arange(state[2 + 2 * q])) % values.shape[1] for q in (0, 1)]
+        self._restart_energy_window(n_energies=int(state[0]))
+        for q in (0, 1):
+            self._energy_window[0][q, : order[q].size] = values[q, order[q]]
+            self._energy_window[1][q, : order[q].size] = times[q, order[q]]
+            self._energy_window[2][2 + 2 * q] = order[q].size
 
     def _restart_energy_window(self, n_energies: int = 0) -> None:
         """Empty queues of the running max and min of the energy (see the kernel), in rings of
@@ -782,6 +920,10 @@ class ClassifierSystem(BaseEstimator):
         """
         if self._uniform() >= self.cover_effector_probability:
             return None
+        return self._cover_command()
+
+    def _cover_command(self) -> int | None:
+        """The cover effector after its draw: a rule for a missing command, if there is one."""
         inhibit = self.inhibition_threshold is not None  # producers pass inhibition()
         missing = _kernels.missing_commands(self._is_effector, self._effector_code, self.strength_, inhibit,
                                             self.inhibition_threshold if inhibit else 0.0,
