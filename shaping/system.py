@@ -324,7 +324,7 @@ class ClassifierSystem(BaseEstimator):
         self._match_set: MatchSet | None = None
         self._winners: tuple[np.ndarray, np.ndarray] | None = None
         self._pending = False
-        self._restart_energy_window()
+        self._restart_energy_window()  # and _bind()
         self.ga_cycles_: list[int] = []
         self.n_covered_ = 0
         return self
@@ -443,11 +443,15 @@ class ClassifierSystem(BaseEstimator):
         config[K.C_INHIBITION] = 0.0 if self.inhibition_threshold is None else self.inhibition_threshold
         config[K.C_MUTESPEC] = 0.0 if self.mutespec_threshold is None else self.mutespec_threshold
         config[K.C_COVER_PROBABILITY] = self.cover_effector_probability
+        if hasattr(self, "_energy_window") and self._energy_window[0].shape[1] < 2 * self.energy_window + 2:
+            self._fit_energy_window()  # energy_window raised mid-run
         self._compiled = not any(getattr(type(self), name) is not getattr(ClassifierSystem, name)
                                  for name in _CYCLE_METHODS)
 
     def set_params(self, **params: Any) -> "ClassifierSystem":
-        """Set parameters (scikit-learn's); on a reset system the next cycle uses them."""
+        """Set parameters (scikit-learn's). On a reset system the next cycle uses them: the
+        compiled cycle reads copies made here (a parameter assigned directly counts from
+        :meth:`reset` on)."""
         super().set_params(**params)
         if hasattr(self, "_work"):
             self._configure()
@@ -500,12 +504,13 @@ class ClassifierSystem(BaseEstimator):
             values = self._environment_messages(messages)
             if len(values) > self._n_environment_room:
                 self._layout(n_environment=len(values))
+                self._bind()
                 work = self._work
             work[work[K.O_MESSAGES] : work[K.O_MESSAGES] + len(values)] = values
             work[K.S_N_ENVIRONMENT] = len(values)
         self._lazy, self._message_list, self._match_set, self._winners = True, None, None, None
         self._pending = True  # from here a rewritten classifier leaves this cycle's posters
-        compiled, arrays = self._compiled, (self._ints, self._floats, work, self._config, self._uniforms, self._hits)
+        compiled, arrays = self._compiled, self._perform_arrays
         status, command = _kernels.perform(0, learning, compiled, *arrays)
         if status == K.COVER_DETECTOR:  # no active classifier is matched by MLENV alone
             self.cover_detector(self.match_set_)
@@ -713,11 +718,8 @@ class ClassifierSystem(BaseEstimator):
             if not math.isfinite(reinforcement):
                 raise MessageError(f"learn: reinforcement must be finite, got {reinforcement}")
         K, compiled = _kernels, self._compiled
-        hits = self._hits if self._match_set is None else self._match_set.hits
-        if compiled and self._energy_window[0].shape[1] < 2 * self.energy_window + 2:
-            self._fit_energy_window()
-        code = _kernels.close(K.STAGE_CREDIT, reinforcement if reinforced else 0.0, reinforced, compiled, self._ints,
-                              self._floats, self._work, self._config, self._uniforms, hits, *self._energy_window)
+        arrays = self._close_arrays if self._match_set is None else self._read_hits()
+        code = _kernels.close(K.STAGE_CREDIT, reinforcement if reinforced else 0.0, reinforced, compiled, *arrays)
         while code != K.DONE:
             status = code & 7
             if status == K.REFILL:
@@ -725,11 +727,16 @@ class ClassifierSystem(BaseEstimator):
             elif status == K.COVER_EFFECTOR:
                 self._cover_command()
             else:
-                self.ga()
-            code = _kernels.close(code >> 3, 0.0, True, True, self._ints, self._floats, self._work, self._config,
-                                  self._uniforms, hits, *self._energy_window)
+                self.ga()  # lays out a new energy window
+                arrays = self._close_arrays if self._match_set is None else self._read_hits()
+            code = _kernels.close(code >> 3, 0.0, True, True, *arrays)
         if reinforced and not compiled:
             self._discover_rules()
+
+    def _read_hits(self) -> tuple:
+        """The arguments of :func:`shaping._kernels.close` when ``match_set_`` was read in this
+        cycle: its ``hits``, which the cover detector may have changed, stand for the buffer's."""
+        return (*self._close_arrays[:5], self._match_set.hits, *self._energy_window)
 
     def step(self, messages: int | Sequence[int] | np.ndarray, execute: Callable[[int | None], float | None], *,
              learning: bool = True) -> tuple[int | None, float | None]:
@@ -828,6 +835,12 @@ class ClassifierSystem(BaseEstimator):
         slots = 2 * self.energy_window + 2
         self._energy_window = (np.zeros((2, slots)), np.zeros((2, slots), dtype=np.int64),
                                np.array([n_energies, 0, 0, 0, 0], dtype=np.int64))
+        self._bind()
+
+    def _bind(self) -> None:
+        """The arrays the cycle's two kernels take, kept together (rebuilt when one is replaced)."""
+        self._perform_arrays = (self._ints, self._floats, self._work, self._config, self._uniforms, self._hits)
+        self._close_arrays = (*self._perform_arrays, *self._energy_window)
 
     def ga(self) -> None:
         """The GA (L90-L95): the m strongest are mated at random, crossed at one point (Pc) and
