@@ -498,11 +498,12 @@ def _take_uniform(work: np.ndarray, uniforms: np.ndarray) -> float:
 
 
 @njit(cache=True)
-def perform(stage: int, learning: bool, compiled: bool, ints: np.ndarray, floats: np.ndarray, work: np.ndarray,
+def perform(stage: int, learning: bool, compiled: bool, environment: int, ints: np.ndarray, floats: np.ndarray, work: np.ndarray,
             config: np.ndarray, uniforms: np.ndarray, hits: np.ndarray):
     """ClassifierSystem.act after the environment messages are in place: ``(status, command)``.
 
-    Stage 0 builds the message list (MLENV, then what the last cycle posted) and matches it
+    Stage 0 builds the message list (MLENV: ``environment``, or when it is -1 the messages
+    already in place; then what the last cycle posted) and matches it
     (:func:`match`, again without inhibition when no effector classifier is left); it returns
     COVER_DETECTOR when the cover detector must run (Python, then stage 1). Stage 1 resolves the
     conflict (:func:`resolve`) and runs the auction (:func:`roulette` for |MLI| = 1), returning
@@ -516,8 +517,10 @@ def perform(stage: int, learning: bool, compiled: bool, ints: np.ndarray, floats
     strength, bid_factor = floats[0], floats[1]
     matched = work[work[O_MATCHED] : work[O_MATCHED] + n]
     if stage == 0:
-        n_environment, n_posted = work[S_N_ENVIRONMENT], work[S_N_POSTED]
         messages = work[work[O_MESSAGES] :]
+        if environment >= 0:  # one sensor message, else they are in place
+            messages[0], work[S_N_ENVIRONMENT] = environment, 1
+        n_environment, n_posted = work[S_N_ENVIRONMENT], work[S_N_POSTED]
         messages[n_environment : n_environment + n_posted] = work[work[O_NEXT_VALUES] : work[O_NEXT_VALUES] + n_posted]
         n_messages = n_environment + n_posted
         work[S_N_MESSAGES] = n_messages

@@ -496,39 +496,48 @@ class ClassifierSystem(BaseEstimator):
             self.reset()
         if self._pending:
             raise MessageError(f"{type(self).__name__}.act: the previous cycle was not closed by learn()")
-        K, work = _kernels, self._work
         if type(messages) is int and 0 <= messages <= self._full:
-            work[work[K.O_MESSAGES]] = messages
-            work[K.S_N_ENVIRONMENT] = 1
+            environment = messages  # the kernel puts it in place
         else:
-            values = self._environment_messages(messages)
-            if len(values) > self._n_environment_room:
-                self._layout(n_environment=len(values))
-                self._bind()
-                work = self._work
-            work[work[K.O_MESSAGES] : work[K.O_MESSAGES] + len(values)] = values
-            work[K.S_N_ENVIRONMENT] = len(values)
+            environment = -1
+            self._place_environment(self._environment_messages(messages))
         self._lazy, self._message_list, self._match_set, self._winners = True, None, None, None
         self._pending = True  # from here a rewritten classifier leaves this cycle's posters
-        compiled, arrays = self._compiled, self._perform_arrays
-        status, command = _kernels.perform(0, learning, compiled, *arrays)
+        status, command = _kernels.perform(0, learning, self._compiled, environment, *self._perform_arrays)
+        if status or not self._compiled:
+            command = self._finish_act(status, command, learning)
+        return None if command < 0 else command
+
+    def _place_environment(self, values: list[int]) -> None:
+        """Put the sensor messages where the match kernel reads them, with room made for them."""
+        K = _kernels
+        if len(values) > self._n_environment_room:
+            self._layout(n_environment=len(values))
+            self._bind()
+        work = self._work
+        work[work[K.O_MESSAGES] : work[K.O_MESSAGES] + len(values)] = values
+        work[K.S_N_ENVIRONMENT] = len(values)
+
+    def _finish_act(self, status: int, command: int, learning: bool) -> int:
+        """The rest of :meth:`act` where Python draws, or where a subclass overrides a step."""
+        K, work, compiled, arrays = _kernels, self._work, self._compiled, self._perform_arrays
         if status == K.COVER_DETECTOR:  # no active classifier is matched by MLENV alone
             self.cover_detector(self.match_set_)
             if compiled:
                 matched = np.concatenate((self._match_set.effector, self._match_set.internal))
                 work[work[K.O_MATCHED] : work[K.O_MATCHED] + matched.size] = matched
                 work[K.S_N_EFFECTOR], work[K.S_N_INTERNAL] = self._match_set.effector.size, self._match_set.internal.size
-                status, command = _kernels.perform(1, learning, compiled, *arrays)
+                status, command = _kernels.perform(1, learning, compiled, -1, *arrays)
         if status == K.REFILL:
             self._refill()
-            status, command = _kernels.perform(1, learning, compiled, *arrays)
+            status, command = _kernels.perform(1, learning, compiled, -1, *arrays)
         if status == K.DRAW_AUCTION:  # |MLI| > 1 draws from the Generator itself
             self._post_winners(internal=self.auction(self.match_set_))
         if not compiled:
             action, effector_winners = self.resolve_conflict(self.match_set_)
             self._post_winners(effector_winners, self.auction(self._match_set))
             command = -1 if action is None else action
-        return None if command < 0 else command
+        return command
 
     def _post_winners(self, effector: np.ndarray | None = None, internal: np.ndarray | None = None) -> None:
         """Record winners chosen in Python where the compiled cycle keeps them."""
@@ -717,9 +726,17 @@ class ClassifierSystem(BaseEstimator):
             reinforcement = float(reinforcement)
             if not math.isfinite(reinforcement):
                 raise MessageError(f"learn: reinforcement must be finite, got {reinforcement}")
-        K, compiled = _kernels, self._compiled
         arrays = self._close_arrays if self._match_set is None else self._read_hits()
-        code = _kernels.close(K.STAGE_CREDIT, reinforcement if reinforced else 0.0, reinforced, compiled, *arrays)
+        code = _kernels.close(_kernels.STAGE_CREDIT, reinforcement if reinforced else 0.0, reinforced,
+                              self._compiled, *arrays)
+        if code:
+            self._finish_learn(code)
+        if reinforced and not self._compiled:
+            self._discover_rules()
+
+    def _finish_learn(self, code: int) -> None:
+        """The rest of :meth:`learn` from where :func:`shaping._kernels.close` stopped for Python."""
+        K, arrays = _kernels, self._close_arrays if self._match_set is None else self._read_hits()
         while code != K.DONE:
             status = code & 7
             if status == K.REFILL:
@@ -730,8 +747,6 @@ class ClassifierSystem(BaseEstimator):
                 self.ga()  # lays out a new energy window
                 arrays = self._close_arrays if self._match_set is None else self._read_hits()
             code = _kernels.close(code >> 3, 0.0, True, True, *arrays)
-        if reinforced and not compiled:
-            self._discover_rules()
 
     def _read_hits(self) -> tuple:
         """The arguments of :func:`shaping._kernels.close` when ``match_set_`` was read in this
