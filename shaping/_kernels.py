@@ -5,7 +5,9 @@ overhead each whatever their size, as Python ~30 ns per bytecode. Each kernel do
 of :mod:`shaping.system` in one call. They perform the same floating-point operations in the same
 order as the Python/NumPy code they replaced (sums included: :func:`total` is NumPy's pairwise
 sum), so fixed-seed runs are the same bit for bit (``tests/shaping/test_lcs_fingerprint.py``).
-Random draws stay in Python, on the system's Generator, so the random stream is unchanged.
+Random draws stay on the system's Generator, drawn in Python at the same moments as before
+(see "the cycle" below), so the random stream is unchanged. No kernel uses fast-math, parallel
+loops or a transcendental function other than the C library's ``log`` (portability).
 ``cache=True`` keeps the compiled code in ``__pycache__``: only the first use on a machine (or
 after this file changes) compiles, ~4 s.
 """

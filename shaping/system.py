@@ -11,14 +11,18 @@ section numbers (§) refer to ``shared/spec/robot-shaping-ch1_3.md``, and every 
 is a parameter whose default is the notes' proposal (see ``docs/shaping.md``).
 
 The population is held as packed integers: each condition is a care mask and a value, each action
-an integer. The per-cycle procedures (inhibition, matching, conflict resolution, roulette, bucket
-brigade, reinforcement, energy, the mutespec test and rewrite, every classifier rewrite) are
-compiled kernels in :mod:`shaping._kernels`: NumPy calls cost ~1 us whatever the size, so the ~30
-tiny-array calls a cycle used to make cost more than its arithmetic. A kernel call still costs
-~0.3 us plus ~0.5 us per array it returns, so a cycle makes few: matching applies inhibition, and
-:meth:`ClassifierSystem.learn` pays, reinforces and taxes in one call
-(:func:`shaping._kernels.credit`, built from the kernels the public methods call). The GA's
-breeding and the covers' new rules stay NumPy and Python, as do all random draws.
+an integer. A cycle is two compiled calls, :func:`shaping._kernels.perform` (matching with
+inhibition, conflict resolution, the auction) and :func:`shaping._kernels.close` (bucket brigade,
+reinforcement, tax, posting, the cover effector's test, the GA trigger, mutespec), over a few flat
+arrays that hold the population, the message lists and the counters: a numba call costs ~0.3 us
+plus ~0.1 us per argument, and the Python glue between ~30 smaller kernel calls had become most of
+a cycle. Both call the kernels the public methods call, in the same order. Random draws stay on
+the system's Generator and happen at the same moments: uniforms come from the buffer of
+:meth:`ClassifierSystem._uniform`, which the kernels read, and where a step draws from the
+Generator itself (cover detector, the cover effector's new rule, the GA, an auction for more
+than one internal message) or the buffer is empty, the kernel returns and Python does that step
+and calls it again from there. A subclass that overrides a procedure of the cycle
+(``_CYCLE_METHODS``) runs the cycle method by method, with the same results.
 """
 
 from __future__ import annotations
