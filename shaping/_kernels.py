@@ -563,6 +563,8 @@ def perform(stage: int, learning: bool, compiled: bool, environment: int, ints: 
     if n_internal <= capacity:
         internal_winners[:n_internal] = internal
         work[S_N_INTERNAL_WINNERS] = n_internal
+    elif capacity == 0:  # a class whose internal classifiers never post
+        work[S_N_INTERNAL_WINNERS] = 0
     elif capacity == 1:
         internal_winners[0] = internal[roulette(internal, strength, bid_factor, config[C_BID_COEFFICIENT],
                                                 use_bid_factor, floor, _take_uniform(work, uniforms))]

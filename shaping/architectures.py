@@ -79,11 +79,10 @@ class StimulusResponseLCS(ClassifierSystem):
     Random classifiers are all effector classifiers (``effector_fraction=1.0``), but crossover
     and mutation of the action's tag bits still make internal ones, whose messages — posted as
     they are, tag ``00`` included — would be matched next cycle as if they were sensor or upward
-    bits. Here such classifiers match but never post.
+    bits. Here such classifiers match but never post (the auction has no places).
     """
 
-    def auction(self, match_set):
-        return match_set.internal[:0]
+    posts_internal = False
 
 
 def _bits_for(n: int) -> int:

@@ -216,6 +216,9 @@ class ClassifierSystem(BaseEstimator):
         "match_effector_messages": (Options((True, False)),),
     }
 
+    posts_internal = True
+    """False in a subclass whose internal classifiers never post (:class:`shaping.architectures.StimulusResponseLCS`)."""
+
     def __init__(self, *, n_classifiers: int = 300, message_length: int = 6, tag_length: int = 2,
                  effector_length: int = 4, internal_tag: int = INTERNAL_TAG, effector_tag: int = EFFECTOR_TAG,
                  message_list_length: int = 1, initial_strength: float = 100.0, bid_coefficient: float = 0.1,
@@ -430,7 +433,8 @@ class ClassifierSystem(BaseEstimator):
     def _configure(self) -> None:
         """Copy the parameters the cycle reads into the work and config arrays (see :meth:`set_params`)."""
         K, work, config = _kernels, self._work, self._config
-        work[K.W_LENGTH], work[K.W_CAPACITY] = self.message_length, self.message_list_length
+        work[K.W_LENGTH] = self.message_length
+        work[K.W_CAPACITY] = self.message_list_length if self.posts_internal else 0
         work[K.W_USE_BID_FACTOR], work[K.W_INHIBIT] = self._use_bid_factor, self.inhibition_threshold is not None
         work[K.W_SHARE], work[K.W_MIN_SAMPLES] = self.share_reinforcement, self.mutespec_min_samples
         work[K.W_RECORD], work[K.W_TAXED] = self.mutespec_threshold is not None, bool(self.life_tax)
@@ -695,12 +699,15 @@ class ClassifierSystem(BaseEstimator):
     def auction(self, match_set: MatchSet) -> np.ndarray:
         """The auction (L81): draw |MLI| classifiers of MS-int without replacement, in proportion to bid.
 
-        If MS-int has no more classifiers than the message list holds, all of them post.
+        If MS-int has no more classifiers than the message list holds, all of them post; none
+        does in a class whose ``posts_internal`` is False.
         """
         internal = match_set.internal
-        capacity = self.message_list_length
+        capacity = self.message_list_length if self.posts_internal else 0
         if internal.size <= capacity:
             return internal
+        if capacity == 0:
+            return internal[:0]
         if capacity == 1:
             winner = self._roulette(internal)
             return internal[winner : winner + 1]

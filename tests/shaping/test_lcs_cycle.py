@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from shaping import ClassifierSystem
+from shaping.architectures import StimulusResponseLCS
 from shaping.chase import ChaseTask, RPChase
 from shaping.system import _CYCLE_METHODS
 
@@ -45,6 +46,17 @@ def run(cls, params: dict, seed: int = 5, cycles: int = 1500) -> list:
         trace.append((action, lcs.strength_.tobytes()))
     trace.append((lcs.classifiers(), lcs.ga_cycles_, lcs.n_cycles_, lcs.n_covered_, lcs.n_mutespec_))
     return trace
+
+
+class StimulusResponseMethodByMethod(StimulusResponseLCS):
+    def mutespec(self):
+        return super().mutespec()
+
+
+def test_stimulus_response_module_runs_compiled_with_the_same_results():
+    assert StimulusResponseLCS().reset()._compiled
+    params = {"effector_fraction": 0.7}  # internal classifiers that match but never post
+    assert run(StimulusResponseLCS, params) == run(StimulusResponseMethodByMethod, params)
 
 
 @pytest.mark.parametrize("name", CONFIGS)
