@@ -133,6 +133,12 @@ class ServoBank:
             self.torque_scale[i] = 0.0 if lesion.dead else lesion.torque_scale
             self.offset_rad[i] = lesion.offset_rad
         self.targets_rad = np.zeros(n)
+        self._targets = self.targets_rad.tolist()
+        # Per servo, what apply() reads every physics step; the arrays above are the bank's settings,
+        # fixed once it is built.
+        self._constants = list(zip(self.offset_rad.tolist(), self.deadband_rad.tolist(), self.stiffness_1_s.tolist(),
+                                   self.no_load_speed_rad_s.tolist(), self.stall_torque_nm.tolist(),
+                                   self.torque_scale.tolist()))
 
     def set_targets(self, targets_rad) -> None:
         """Latch new position targets (what a frame from the RCB-4 delivers)."""
@@ -142,6 +148,7 @@ class ServoBank:
         if self.noise_rad:
             targets = targets + self._rng.normal(0.0, self.noise_rad, targets.shape)
         self.targets_rad = np.round(targets / self.resolution_rad) * self.resolution_rad
+        self._targets = self.targets_rad.tolist()
 
     def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
         """Joint positions (rad) and speeds (rad/s) of every servo, from the simulator."""
@@ -156,10 +163,8 @@ class ServoBank:
         """
         states = self._p.getJointStates(self.body_id, self.joint_indices, physicsClientId=self.client_id)
         requests, forces = [], []
-        for (q, speed, _, _), target, offset, deadband, stiffness, w0, stall, scale in zip(
-                states, self.targets_rad.tolist(), self.offset_rad.tolist(), self.deadband_rad.tolist(),
-                self.stiffness_1_s.tolist(), self.no_load_speed_rad_s.tolist(), self.stall_torque_nm.tolist(),
-                self.torque_scale.tolist()):
+        for (q, speed, _, _), target, (offset, deadband, stiffness, w0, stall, scale) in zip(
+                states, self._targets, self._constants):
             error = target + offset - q
             request = 0.0 if abs(error) < deadband else min(max(stiffness * error, -w0), w0)
             torque_nm = stall * max(1.0 - abs(speed) / w0, 0.0) if request * speed > 0 else stall
