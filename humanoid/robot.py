@@ -39,9 +39,12 @@ from humanoid.quat import from_pybullet, multiply, pitch_quat_wxyz, rotation_mat
 from humanoid.servo import Lesion, SerialLink, ServoBank
 from humanoid.urdf import NECK_JOINTS, joint_names, urdf_path
 
-PHYSICS_DT = 1.0 / 200.0
+PHYSICS_DT = 1.0 / 100.0
 """Physics timestep in seconds."""
-SOLVER_ITERATIONS = 20
+SOLVER_ITERATIONS = 40
+CONTACT_ERP = 0.6
+"""Share of a contact's penetration the solver removes per step (pybullet's default 0.08 lets the
+feet sink and rock at this timestep; see docs/humanoid.md, Physics)."""
 GAIT_PERIOD_S = 0.02
 """The gait computes new targets this often (50 Hz), below the serial link's frame rate."""
 SERVO_NOISE_RAD = 0.003
@@ -71,13 +74,14 @@ def _stdout_silenced():
 
 
 def configure_physics(client_id: int) -> None:
-    """Timestep, solver iterations and gravity the robot model is tuned for."""
+    """Timestep, solver iterations, contact error reduction and gravity the robot model is tuned for."""
     p = _pybullet()
     # The MLCP/PGS solver converges on the stiff servo motors where the default sequential-impulse one
     # (at the same iterations) leaves the ankles visibly soft.
     with _stdout_silenced():
         p.setPhysicsEngineParameter(fixedTimeStep=PHYSICS_DT, numSolverIterations=SOLVER_ITERATIONS,
-                                    constraintSolverType=p.CONSTRAINT_SOLVER_LCP_PGS, physicsClientId=client_id)
+                                    contactERP=CONTACT_ERP, constraintSolverType=p.CONSTRAINT_SOLVER_LCP_PGS,
+                                    physicsClientId=client_id)
     p.setGravity(0.0, 0.0, -9.81, physicsClientId=client_id)
 
 
