@@ -34,8 +34,8 @@ PINNED = {
     "shaping_fingerprints": {name: digest for name, (_, digest) in CONFIGS.items()},
     "shaping_experiments": "ae17469bde8c2f94",
     "hfa_trees": "26fba70bdac88e72",
-    "humanoid_trajectory": {"features": "5037553ccb06eaca", "poses_um": "39721c58d03e88cb"},
-    "demo_replay": {"examples_match": True, "library": "6690ce4189bfc76c"},
+    "humanoid_trajectory": {"features": "e4c4eeb6d7be0d37", "poses_um": "f931117ab8cfcf31"},
+    "demo_replay": {"examples_match": True, "library": "6f94381ef7817fd3"},
 }
 _AVX512 = ("AVX512_ICL", "AVX512_SPR")
 LEVELS = {
