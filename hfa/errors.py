@@ -23,3 +23,11 @@ class LibraryError(Error, ValueError):
 
 class NotFitted(Error, RuntimeError):
     """A learner was asked to predict before it was fitted."""
+
+
+class RegistryError(Error, ValueError):
+    """A world registration, a world id or a world parameter is invalid; the message names it."""
+
+
+class DependencyNotInstalled(Error, ImportError):
+    """An optional package a world needs is missing; the message says what to install."""

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import ctypes
 import io
 import json
 import os
+import sys
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 
@@ -66,3 +69,22 @@ def loads_strict(text: str):
     Raises ValueError (json.JSONDecodeError for malformed text) with the reason.
     """
     return json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_refuse_constant)
+
+
+@contextmanager
+def quiet_stdout():
+    """Send what the simulator's C code prints on file descriptor 1 to stderr, so stdout holds only our output.
+
+    C's stdio buffers are flushed before fd 1 is given back, so a banner printed at import (and still
+    buffered, as on a pipe) goes to stderr too instead of landing after our JSON at exit.
+    """
+    sys.stdout.flush()
+    saved = os.dup(1)
+    os.dup2(2, 1)
+    try:
+        yield
+    finally:
+        sys.stdout.flush()
+        ctypes.CDLL(None).fflush(None)
+        os.dup2(saved, 1)
+        os.close(saved)

@@ -3,17 +3,22 @@
 ``ScriptedBehaviour`` records its life cycle into a shared log and raises flags on chosen pulses
 (like py_trees' ``StatusQueue``); ``ScriptedWorld`` is a world whose features a test sets by hand.
 ``check_behaviour`` runs the behaviour contract over any behaviour, so every registered atomic
-behaviour (and a world's own) can be checked the same way.
+behaviour (and a world's own) can be checked the same way; ``check_world`` runs the world
+contract over any world, as Gymnasium's ``check_env`` does over environments.
 """
 
 from __future__ import annotations
 
+import itertools
 from typing import Any, Mapping
 
+import numpy as np
+
+from hfa.behaviors.atomic import ATOMIC, make_atomic
 from hfa.behaviors.base import Behavior
-from hfa.errors import Error, UnboundParameter
-from hfa.features import Feature
-from hfa.world import Motion, World
+from hfa.errors import Error, FeatureError, UnboundParameter
+from hfa.features import Feature, check_vector
+from hfa.world import GroundTruth, Motion, Shape, Truth, Views, World
 
 
 class ScriptedBehaviour(Behavior):
@@ -53,13 +58,17 @@ class ScriptedBehaviour(Behavior):
 
 
 class RecordingBody:
-    """A body that keeps every locomotion command it was given."""
+    """A body that keeps every locomotion command and every named action (:func:`hfa.behaviors.action`) it was given."""
 
     def __init__(self) -> None:
         self.motions: list[Motion] = []
+        self.actions: list[str | None] = []
 
     def locomote(self, motion: Motion) -> None:
         self.motions.append(Motion(motion))
+
+    def perform(self, name: str | None) -> None:
+        self.actions.append(name)
 
 
 class ScriptedWorld(World):
@@ -148,3 +157,81 @@ def check_behaviour(behavior: Behavior, world: World, bindings: Mapping[str, str
         behavior.stop(world)
         if behavior.running:
             raise Error(f"{behavior!r}: still running after stop")
+
+
+def _values(world: World) -> dict[str, Any]:
+    out = dict(check_vector(tuple(f for f in world.features if not f.parameters), world.observe()))
+    for f in (f for f in world.features if f.parameters):
+        for combo in itertools.product(world.targets, repeat=len(f.parameters)):
+            bindings = dict(zip(f.parameters, combo))
+            out[f"{f.name}{bindings}"] = f.check(world.measure(f.name, bindings))
+    return out
+
+
+def check_world(world: World, *, seed: int = 0, n_ticks: int = 3) -> None:
+    """Check the world contract; raise :class:`Error` naming the first breach.
+
+    The contract: declared features with unique names; ``observe`` gives exactly the plain ones,
+    valid, and ``measure`` every parameterised one bound to every target, while a binding to an
+    unknown target raises KeyError; every declared behaviour is a registered atomic behaviour that
+    runs in the world; a seeded reset is repeatable, every named start is accepted, a tick
+    advances the clock by ``tick_s``; the optional ground truth and views give what they declare;
+    ``close`` is safe twice.
+    """
+    try:
+        _check_world(world, seed, n_ticks)
+    except (FeatureError, KeyError, TypeError, ValueError) as exc:
+        raise Error(f"{type(world).__name__}: {exc}") from None
+
+
+def _check_world(world: World, seed: int, n_ticks: int) -> None:
+    name = type(world).__name__
+    if not isinstance(world, World):
+        raise Error(f"{name} is not an hfa.world.World")
+    features = world.features
+    if not all(isinstance(f, Feature) for f in features) or len({f.name for f in features}) != len(features):
+        raise Error(f"{name}: features must be Feature declarations with unique names, got {features!r}")
+    targets = world.targets
+    if not all(isinstance(t, str) and t for t in targets) or len(set(targets)) != len(targets):
+        raise Error(f"{name}: targets must be distinct names, got {targets!r}")
+    unknown = [b for b in world.behaviors if b not in ATOMIC]
+    if unknown:
+        raise Error(f"{name}: declares behaviours {unknown} that are not registered atomic behaviours; known: {sorted(ATOMIC)}")
+    for f in features:
+        if f.parameters:
+            try:
+                world.measure(f.name, {p: "no such target" for p in f.parameters})
+            except KeyError:
+                pass
+            else:
+                raise Error(f"{name}: measure({f.name!r}) accepted a binding to an unknown target")
+    world.reset(seed=seed)
+    first = _values(world)
+    world.reset(seed=seed)
+    if _values(world) != first:
+        raise Error(f"{name}: two resets with seed {seed} gave different features")
+    for start in world.starts:
+        world.reset(seed=seed, options={"start": start})
+        _values(world)
+    world.reset(seed=seed)
+    for behavior in world.behaviors:
+        b = make_atomic(behavior)
+        b.start(world)
+        for _ in range(n_ticks):
+            before = world.time_s
+            b.pulse(world)
+            world.tick()
+            if abs(world.time_s - before - world.tick_s) > 1e-9:
+                raise Error(f"{name}: a tick advanced the clock by {world.time_s - before} s, not tick_s={world.tick_s}")
+            _values(world)
+        b.stop(world)
+    if isinstance(world, GroundTruth) and not isinstance(world.truth(), Truth):
+        raise Error(f"{name}: truth() must return an hfa.world.Truth, got {world.truth()!r}")
+    if isinstance(world, Views):
+        for key, image in world.frames().items():
+            if not isinstance(image, np.ndarray) or image.dtype != np.uint8 or image.ndim != 3 or image.shape[2] != 3:
+                raise Error(f"{name}: frame {key!r} must be an (H, W, 3) uint8 array")
+        if not all(isinstance(s, Shape) for s in world.scene()):
+            raise Error(f"{name}: scene() must give hfa.world.Shape s")
+    world.close()
+    world.close()

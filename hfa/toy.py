@@ -14,7 +14,8 @@ from typing import Any, Mapping
 import numpy as np
 
 from hfa.features import Feature, boolean, continuous
-from hfa.world import Motion, World
+from hfa.registry import Param, register
+from hfa.world import GroundTruth, Motion, Shape, Truth, Views, World
 
 IMAGE_WIDTH_PX = 640
 IMAGE_HEIGHT_PX = 480
@@ -23,6 +24,12 @@ NOT_VISIBLE_X = -1.0
 """Value of ``ball_x`` when the ball is out of view (documented in docs/decisions.md)."""
 
 FEATURES = (continuous("ball_x"), continuous("ball_size"), boolean("ball_visible"))
+START_POSES: dict[int, tuple[float, float, float]] = {
+    1: (-1.40, 0.0, -0.35),  # ball 20 degrees left of centre
+    2: (0.0, -1.40, -math.pi / 2 + 0.30),  # facing away: the ball is behind, 17 degrees left of straight back
+    3: (0.99, 0.99, -3 * math.pi / 4 + 0.60),  # ball 34 degrees right of centre, near the edge of the view
+}
+"""The paper's three start poses ``(x_m, y_m, yaw_rad)`` around the ball at the origin (the humanoid's field uses them too)."""
 
 
 class ToyBody:
@@ -35,7 +42,7 @@ class ToyBody:
         self.motion = Motion(motion)
 
 
-class ToyWorld(World):
+class ToyWorld(World, GroundTruth, Views):
     """The toy ball-servoing world.
 
     Args:
@@ -62,20 +69,38 @@ class ToyWorld(World):
     def features(self) -> tuple[Feature, ...]:
         return FEATURES
 
-    def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None) -> None:
-        """Start at ``options["pose"] = (x, y, yaw)``, or at a seeded random pose 0.8–1.6 m away.
+    @property
+    def starts(self) -> dict[str, Any]:
+        return {**{str(k): list(v) for k, v in START_POSES.items()}, "side": "ball in view, 20-40 degrees to one side, 0.8-1.6 m away"}
 
-        With ``options["start"] == "side"`` the ball starts in view, 20–40° to one side, so that it
-        soon leaves the view: the case where remembering its side matters.
+    def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None) -> None:
+        """Start at ``options["start"]``: 1, 2 or 3 (:data:`START_POSES`), a pose ``(x, y, yaw)``, or ``"side"``.
+
+        Without a start the pose is drawn from the seed, 0.8–1.6 m from the ball. With ``"side"``
+        the ball starts in view, 20–40° to one side, so that it soon leaves the view: the case
+        where remembering its side matters. ``options["pose"]`` is the older name of a pose start.
         """
         rng = np.random.default_rng(seed)
-        options = options or {}
-        if "pose" in options:
-            self.x, self.y, self.yaw = (float(v) for v in options["pose"])
+        options = dict(options or {})
+        unknown = set(options) - {"start", "pose"}
+        if unknown:
+            raise ValueError(f"reset options: unknown keys {sorted(unknown)}; known: ['start']")
+        start = options.get("start", options.get("pose"))
+        if isinstance(start, str) and start.isdigit():
+            start = int(start)
+        if isinstance(start, int) and not isinstance(start, bool):
+            if start not in START_POSES:
+                raise ValueError(f"start: pose number must be one of {sorted(START_POSES)}, got {start}")
+            start = START_POSES[start]
+        if start is not None and start != "side":
+            try:
+                self.x, self.y, self.yaw = (float(v) for v in start)
+            except (TypeError, ValueError):
+                raise ValueError(f"start: expected 1, 2, 3, (x, y, yaw) or 'side', got {start!r}") from None
         else:
             r, a = rng.uniform(0.8, 1.6), rng.uniform(-math.pi, math.pi)
             self.x, self.y = r * math.cos(a), r * math.sin(a)
-            if options.get("start") == "side":
+            if start == "side":
                 self.yaw = math.atan2(-self.y, -self.x) + rng.choice([-1, 1]) * math.radians(rng.uniform(20, 40))
             else:
                 self.yaw = rng.uniform(-math.pi, math.pi)
@@ -99,6 +124,30 @@ class ToyWorld(World):
         """The success test: within ``reach_m`` of the ball."""
         return self.distance() <= self.reach_m
 
+    def truth(self) -> Truth:
+        """Reached, the distance to the ball and the pose (judging only)."""
+        return Truth(success=self.reached(), progress=self.distance(), pose=(self.x, self.y, self.yaw))
+
+    def frames(self) -> dict[str, np.ndarray]:
+        """The toy has no camera: a top view, the robot a white square with a heading tick, the ball orange."""
+        size, half_m = 96, 2.0
+        image = np.full((size, size, 3), (46, 128, 46), dtype=np.uint8)
+
+        def cell(x: float, y: float) -> tuple[int, int]:
+            return (min(size - 1, max(0, int((half_m - y) / (2 * half_m) * size))), min(size - 1, max(0, int((x + half_m) / (2 * half_m) * size))))
+
+        r, c = cell(0.0, 0.0)
+        image[max(0, r - 1):r + 2, max(0, c - 1):c + 2] = (255, 115, 0)
+        r, c = cell(self.x, self.y)
+        image[max(0, r - 2):r + 3, max(0, c - 2):c + 3] = 255
+        r, c = cell(self.x + 0.15 * math.cos(self.yaw), self.y + 0.15 * math.sin(self.yaw))
+        image[r, c] = 0
+        return {"top": image}
+
+    def scene(self) -> tuple[Shape, ...]:
+        return (Shape("ball", "sphere", (self.ball_radius_m,), (0.0, 0.0, self.ball_radius_m), rgba=(1.0, 0.45, 0.0, 1.0)),
+                Shape("robot", "box", (0.12, 0.08, 0.3), (self.x, self.y, 0.15), yaw=self.yaw, rgba=(0.9, 0.9, 0.9, 1.0)))
+
     def observe(self) -> dict[str, Any]:
         b, d = self.bearing(), self.distance()
         if abs(b) >= math.radians(45) or d <= self.ball_radius_m:
@@ -118,3 +167,15 @@ class ToyWorld(World):
         elif m is Motion.RIGHT:
             self.yaw -= math.radians(self.turn_deg_s) * dt
         self._time_s += dt
+
+
+def register_worlds() -> None:
+    """Entry point of the ``hfa.worlds`` group: the toy world's id."""
+    register("hfa/Toy-v0", "hfa.toy:ToyWorld", doc="The kinematic toy ball-servoing world (no physics).", params=(
+        Param("tick_s", "float", 0.1, 0.001, 1.0, doc="seconds per tick"),
+        Param("forward_m_s", "float", 0.08, 0.0, 2.0, doc="walking speed, m/s"),
+        Param("turn_deg_s", "float", 30.0, 0.0, 360.0, doc="turning rate, degrees/s"),
+        Param("drift_deg_s", "float", 6.0, 0.0, 90.0, doc="largest heading drift while walking, degrees/s"),
+        Param("ball_radius_m", "float", 0.05, 0.001, 1.0, doc="radius of the ball, m"),
+        Param("reach_m", "float", 0.15, 0.001, 2.0, doc="distance at which the ball counts as reached, m"),
+    ))

@@ -8,27 +8,34 @@ returns to training.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Mapping
 
 from hfa.automaton import Automaton
-from hfa.errors import Error
+from hfa.errors import Error, UnboundParameter
 from hfa.learners.examples import Example
 from hfa.world import World
 
 
 class Trainer:
-    """Drive one top-level automaton in a world, in training or testing mode."""
+    """Drive one top-level automaton in a world, in training or testing mode.
 
-    def __init__(self, automaton: Automaton, world: World) -> None:
+    ``bindings`` bind the automaton's own parameters to the world's targets (``go_to(target)``
+    taught with ``{"target": "key"}``); a binding to a target the world lacks is refused.
+    """
+
+    def __init__(self, automaton: Automaton, world: World, *, bindings: Mapping[str, str] | None = None) -> None:
         self.automaton = automaton
         self.world = world
         self.mode = "training"
-        automaton.start(world)
+        self.bindings = check_bindings(automaton, world, bindings)
+        automaton.start(world, self.bindings)
 
-    def restart(self) -> None:
-        """Restart the automaton in its start state (after the world was reset)."""
+    def restart(self, bindings: Mapping[str, str] | None = None) -> None:
+        """Restart the automaton in its start state (after the world was reset), with new bindings if given."""
+        if bindings is not None:
+            self.bindings = check_bindings(self.automaton, self.world, bindings)
         self.automaton.stop(self.world)
-        self.automaton.start(self.world)
+        self.automaton.start(self.world, self.bindings)
 
     def direct(self, state: str) -> list[Example]:
         """The demonstrator asks for ``state``: store examples and switch to it."""
@@ -60,3 +67,33 @@ class Trainer:
             auto.states[auto.current].behavior.pulse(self.world)
         self.world.tick()
         return {"state": auto.current, "time_s": self.world.time_s}
+
+
+def check_bindings(automaton: Automaton, world: World, bindings: Mapping[str, str] | None) -> dict[str, str]:
+    """Bindings of every parameter of ``automaton`` to a target of ``world``; UnboundParameter names what is wrong."""
+    bindings = dict(bindings or {})
+    extra = sorted(set(bindings) - set(automaton.parameters))
+    if extra:
+        raise UnboundParameter(f"automaton {automaton.name!r} has no parameters {extra}; it has {list(automaton.parameters)}")
+    unbound = [p for p in automaton.parameters if p not in bindings]
+    if unbound:
+        raise UnboundParameter(f"automaton {automaton.name!r}: parameters {unbound} are not bound; targets: {list(world.targets)}")
+    for param, target in bindings.items():
+        if target not in world.targets:
+            raise UnboundParameter(f"automaton {automaton.name!r}: {param}={target!r} is not a target of the world; targets: {list(world.targets)}")
+    for where, target in _bound_targets(automaton):
+        if target not in world.targets:
+            raise UnboundParameter(f"{where} is bound to {target!r}, not a target of the world; targets: {list(world.targets)}")
+    return bindings
+
+
+def _bound_targets(automaton: Automaton) -> list[tuple[str, str]]:
+    """Every concrete target a state or a feature of the hierarchy is bound to, with where."""
+    found = []
+    for name, state in automaton.states.items():
+        found += [(f"automaton {automaton.name!r}, state {name!r}, parameter {p!r}", t) for p, t in state.bindings.items() if not t.startswith("$")]
+        if isinstance(state.behavior, Automaton):
+            found += _bound_targets(state.behavior)
+    for use in automaton.feature_uses:
+        found += [(f"automaton {automaton.name!r}, feature {use.key!r}", t) for t in use.bindings.values() if not t.startswith("$")]
+    return found

@@ -1,21 +1,37 @@
 """The world interface: the small contract a world offers to the toolkit.
 
-A world declares its features and gives their current values, advances a clock by ticks, and
-has a body that atomic behaviours command. The toy world, the simulated humanoid and the
-AutonoMouse worlds all implement it, so the same behaviours and learners serve every world.
+A world declares its features, its targets and the atomic behaviours its body performs, gives the
+features' current values, advances a clock by ticks, and is reset with a seed and one start
+option. Two optional interfaces sit beside it, each a small ABC a world may also subclass (so
+consumers test ``isinstance``, never guess at attributes):
+
+* :class:`GroundTruth` tells how a run is going (success, failure, progress, pose). It is for
+  judging a run only (evaluation, scripted teachers' end tests, the panel's readouts), never for
+  features: what an automaton decides on comes through :meth:`World.observe` and
+  :meth:`World.measure` only.
+* :class:`Views` gives pictures for people: camera or frame images as arrays, and a scene of plain
+  shapes that a viewer can draw without knowing the simulator.
+
+Worlds are found by id through :mod:`hfa.registry`.
 """
 
 from __future__ import annotations
 
 import enum
 from abc import ABC, abstractmethod
-from typing import Any, Mapping, Protocol
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Mapping, Protocol
 
 from hfa.features import Feature
 
+if TYPE_CHECKING:
+    import numpy as np
+
+    from hfa.registry import WorldSpec
+
 
 class Motion(str, enum.Enum):
-    """The locomotion commands every body understands."""
+    """The locomotion commands of walking bodies (the toy, the humanoid, the AutonoMouse)."""
 
     FORWARD = "forward"
     LEFT = "left"
@@ -30,20 +46,30 @@ class Body(Protocol):
         """Walk forward, turn left, turn right or stop, from the next tick on."""
 
 
+LOCOMOTION = ("idle", "walk_forward", "turn_left", "turn_right", "stop")
+"""The atomic behaviours of a body that understands :class:`Motion`."""
+
+
 class World(ABC):
     """A world that automata can observe and act in.
 
     Subclasses set ``tick_s`` (simulated seconds per tick) and ``body``, declare ``features``, and
-    implement :meth:`observe`, :meth:`tick` and :meth:`reset`.
+    implement :meth:`observe`, :meth:`tick` and :meth:`reset`. Worlds whose body is not a
+    :class:`Body` declare their own ``behaviors``.
+
+    Attributes:
+        spec: The registry entry the world was made from, with its parameters (set by
+            :func:`hfa.registry.make`; None for a world built directly).
     """
 
     tick_s: float = 0.1
-    body: Body
+    body: Any
+    spec: "WorldSpec | None" = None
 
     @property
     @abstractmethod
     def features(self) -> tuple[Feature, ...]:
-        """Declarations of every feature this world can report."""
+        """Declarations of every feature this world can report (parameterised ones too)."""
 
     @abstractmethod
     def observe(self) -> dict[str, Any]:
@@ -61,6 +87,16 @@ class World(ABC):
         """Names that a behaviour's or feature's parameter may be bound to (e.g. ``"ball"``)."""
         return ()
 
+    @property
+    def behaviors(self) -> tuple[str, ...]:
+        """Names of the atomic behaviours this world's body can perform (:data:`hfa.behaviors.ATOMIC` names)."""
+        return LOCOMOTION
+
+    @property
+    def starts(self) -> dict[str, Any]:
+        """Named starts that ``reset(options={"start": name})`` accepts, with what each stands for."""
+        return {}
+
     @abstractmethod
     def tick(self) -> None:
         """Advance the world's clock by one tick of ``tick_s`` seconds."""
@@ -72,4 +108,74 @@ class World(ABC):
 
     @abstractmethod
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None) -> None:
-        """Put the world back to a start configuration; the same seed gives the same run."""
+        """Put the world back to a start configuration; the same seed gives the same run.
+
+        Every world understands ``options={"start": S}``, with S one of :attr:`starts` (or a
+        start the world documents, such as a pose); without it the start is drawn from the seed.
+        """
+
+    def close(self) -> None:
+        """Release what the world holds (a physics client, an environment); safe to call twice."""
+
+
+@dataclass(frozen=True)
+class Truth:
+    """How a run is going, by the world's ground truth (for judging only, never for features).
+
+    Attributes:
+        success: The task is achieved (the ball reached, the goal entered).
+        failure: The run cannot go on (the robot fell, the episode was lost).
+        progress: A measure of how far from done, smaller is closer (e.g. metres to the ball).
+        pose: Where the body is, in the world's own frame (e.g. ``(x, y, yaw)``).
+    """
+
+    success: bool
+    failure: bool = False
+    progress: float | None = None
+    pose: tuple[float, ...] | None = None
+
+
+class GroundTruth(ABC):
+    """Optional interface: a world that can judge a run. For evaluation and teachers' end tests only."""
+
+    @abstractmethod
+    def truth(self) -> Truth:
+        """The ground truth now."""
+
+
+@dataclass(frozen=True)
+class Shape:
+    """One thing in a scene, in the world's frame (metres or cells, radians).
+
+    Attributes:
+        name: What it is (``"ball"``, ``"robot"``, ``"wall"``...).
+        kind: ``"box"``, ``"sphere"`` or ``"cylinder"``.
+        size: Box: full extents ``(x, y, z)``; sphere: ``(radius,)``; cylinder: ``(radius, height)``.
+        position: Centre ``(x, y, z)``.
+        yaw: Heading about the vertical axis.
+        rgba: Colour, each 0..1.
+    """
+
+    name: str
+    kind: str
+    size: tuple[float, ...]
+    position: tuple[float, float, float]
+    yaw: float = 0.0
+    rgba: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return {"name": self.name, "kind": self.kind, "size": list(self.size), "position": list(self.position),
+                "yaw": self.yaw, "rgba": list(self.rgba)}
+
+
+class Views(ABC):
+    """Optional interface: pictures of a world for people (the panel), never for features."""
+
+    @abstractmethod
+    def frames(self) -> dict[str, "np.ndarray"]:
+        """Images by name (``"left"``, ``"frame"``...), each an ``(H, W, 3)`` uint8 array."""
+
+    @abstractmethod
+    def scene(self) -> tuple[Shape, ...]:
+        """The scene as plain shapes."""

@@ -8,6 +8,23 @@ from humanoid.errors import DependencyNotInstalled, Error
 
 _gymnasium.register(id="humanoid/BallServo-v0", entry_point="humanoid.env:BallServoEnv")
 
+
+def register_worlds() -> None:
+    """Entry point of the ``hfa.worlds`` group: the ball field, without loading the simulator.
+
+    Version history: v1 is the world teleop files called ``{"kind": "humanoid"}`` (v0 was never
+    an id); its parameters are the same.
+    """
+    from hfa.registry import Param, register
+
+    register("humanoid/BallField-v1", "humanoid.world:ball_field", doc="The simulated KHR-3HV on the paper's ball field (pybullet).", params=(
+        Param("tick_s", "float", 0.1, 0.001, 1.0, doc="seconds per tick, a whole number of physics steps"),
+        Param("vision_hz", "float", 10.0, 0.1, 100.0, doc="vision frames per simulated second"),
+        Param("servo_noise", "bool", False, doc="run-to-run variation of the servos"),
+        Param("ball_height_m", "float", None, 0.0, 2.0, doc="height of the ball's centre (default: the camera's height)"),
+        Param("pixel_noise_sd", "float", 0.0, 0.0, 255.0, doc="the cameras' pixel noise, 0..255 units"),
+    ))
+
 # The simulator (pybullet, pinocchio) loads on first use, so ``hfa`` and its other commands start
 # without it: each public name maps to the module that defines it.
 _LAZY = {

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import pybullet as p
 
+from hfa.toy import START_POSES as TOY_START_POSES
+
 BALL_RADIUS_M = 0.05
 PILLAR_RADIUS_M = 0.03
 FIELD_HALF_SIZE_M = 5.0
@@ -24,12 +26,8 @@ GROUND_RGBA = (0.18, 0.50, 0.18, 1.0)
 PILLAR_RGBA = (0.22, 0.62, 0.26, 1.0)
 BALL_RGBA = (1.0, 0.45, 0.0, 1.0)
 
-START_POSES: dict[int, tuple[float, float, float]] = {
-    1: (-1.40, 0.0, -0.35),  # ball 20 degrees left of centre
-    2: (0.0, -1.40, -math.pi / 2 + 0.30),  # facing away: the ball is behind, 17 degrees left of straight back
-    3: (0.99, 0.99, -3 * math.pi / 4 + 0.60),  # ball 34 degrees right of centre, near the edge of the view
-}
-"""The three start poses ``(x_m, y_m, yaw_rad)``, each 1.40 m from the ball, with very different views."""
+START_POSES = TOY_START_POSES
+"""The three start poses ``(x_m, y_m, yaw_rad)``, each 1.40 m from the ball, with very different views (shared with the toy world, laid out alike)."""
 
 
 def start_pose(start) -> tuple[float, float, float]:

@@ -14,13 +14,13 @@ import numpy as np
 import pybullet as p
 
 from hfa.features import Feature
-from hfa.world import World
-from humanoid.field import Field, build_field, start_pose
+from hfa.world import GroundTruth, Truth, World
+from humanoid.field import START_POSES, Field, build_field, start_pose
 from humanoid.robot import Robot
 from humanoid.vision import Sighting, StereoVision
 
 
-class HumanoidWorld(World):
+class HumanoidWorld(World, GroundTruth):
     """The KHR-3HV on the paper's field.
 
     Args:
@@ -67,6 +67,10 @@ class HumanoidWorld(World):
     def time_s(self) -> float:
         """Simulated time since the last reset."""
         return self._n_steps * self.robot.physics_dt
+
+    @property
+    def starts(self) -> dict[str, Any]:
+        return {str(k): list(v) for k, v in START_POSES.items()}
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None) -> None:
         """Rebuild the simulation with the robot at ``options["start"]`` (1, 2, 3 or ``(x, y, yaw)``; default 1).
@@ -126,6 +130,10 @@ class HumanoidWorld(World):
         """True iff the robot has fallen over."""
         return self.robot.fallen()
 
+    def truth(self) -> Truth:
+        """Reached, fallen, the distance to the ball and the torso's pose (judging only)."""
+        return Truth(success=self.reached(), failure=self.fallen(), progress=self.ball_distance_m(), pose=self.robot.base_pose())
+
     def close(self) -> None:
         """Disconnect the physics client; safe to call twice."""
         if self.client_id is not None:
@@ -136,3 +144,8 @@ class HumanoidWorld(World):
         if self.client_id is None:
             raise RuntimeError("HumanoidWorld is closed")
         return self.client_id
+
+
+def ball_field(*, pixel_noise_sd: float = 0.0, **params: Any) -> HumanoidWorld:
+    """The world of id ``humanoid/BallField-v1``: :class:`HumanoidWorld` with the camera's pixel noise as a plain number."""
+    return HumanoidWorld(**params, vision=StereoVision(noise_sd=pixel_noise_sd))

@@ -132,10 +132,10 @@ class AutonoMouseWorld(World):
         return self.n_cycles * self.tick_s
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None) -> None:
-        """A seeded random start; ``options["pose"] = (x, y, heading)`` places the mouse."""
+        """A seeded random start; ``options["start"] = (x, y, heading)`` places the mouse (``"pose"``: the same, older name)."""
         self.rng = np.random.default_rng(seed)
         options = dict(options or {})
-        pose = options.pop("pose", None)
+        pose = options.pop("start", options.pop("pose", None))
         self.body.pose = Pose(*map(float, pose)) if pose is not None else am.random_pose(self.rng)
         self.body.command = None
         self.n_cycles = 0
@@ -406,3 +406,14 @@ class SearchWorld(AutonoMouseWorld):
 
     def geometry(self, pose: Pose | None = None) -> Geometry:
         return Geometry(agent=pose or self.body.pose, sonar_px=self.sonar_px(pose))
+
+
+def register_worlds() -> None:
+    """Entry point of the ``hfa.worlds`` group: the AutonoMouse worlds, for teaching by demonstration too."""
+    from hfa.registry import Param, register
+
+    for name, cls in (("Chase", ChaseWorld), ("ChaseEscape", ChaseEscapeWorld), ("ChaseFeedEscape", ChaseFeedEscapeWorld),
+                      ("FindHidden", FindHiddenWorld)):
+        register(f"shaping/{name}-v0", f"shaping.worlds:{cls.__name__}", doc=(cls.__doc__ or "").strip().splitlines()[0])
+    register("shaping/Search-v0", "shaping.worlds:SearchWorld", doc=SearchWorld.__doc__.strip().splitlines()[0], params=(
+        Param("granularity", "int", 4, choices=(2, 4, 8, 16, 32, 64, 128, 256), doc="levels of the sonar reading"),))

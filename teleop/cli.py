@@ -3,17 +3,15 @@
 from __future__ import annotations
 
 import argparse
-import ctypes
 import json
-import os
 import sys
 import tempfile
 import time
-from contextlib import contextmanager
 from pathlib import Path
 
 from rich.progress import Progress
 
+from hfa.files import quiet_stdout
 from teleop import demonstration, evaluation, worlds
 from teleop.errors import Error
 
@@ -22,31 +20,12 @@ class CommandError(Error, ValueError):
     """Bad command-line input."""
 
 
-@contextmanager
-def _quiet_stdout():
-    """Send what the simulator's C code prints on file descriptor 1 to stderr, so stdout holds only our output.
-
-    C's stdio buffers are flushed before fd 1 is given back, so a banner printed at import (and still
-    buffered, as on a pipe) goes to stderr too instead of landing after our JSON at exit.
-    """
-    sys.stdout.flush()
-    saved = os.dup(1)
-    os.dup2(2, 1)
-    try:
-        yield
-    finally:
-        sys.stdout.flush()
-        ctypes.CDLL(None).fflush(None)
-        os.dup2(saved, 1)
-        os.close(saved)
-
-
 def _checked(fn):
     """Run a command whose function returns ``(exit code, stdout lines)``; bad input becomes one error line."""
 
     def run(args: argparse.Namespace) -> int:
         try:
-            with _quiet_stdout():
+            with quiet_stdout():
                 code, lines = fn(args)
             for line in lines:
                 print(line)

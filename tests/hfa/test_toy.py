@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from hfa.behaviors import ATOMIC, make_atomic
+from hfa.behaviors import make_atomic
 from hfa.demonstrators import ForwardLRDemonstrator
 from hfa.features import check_vector
 from hfa.testing import check_behaviour
@@ -72,7 +72,7 @@ def test_motions_move_and_turn_the_robot():
     assert w.reached()
 
 
-@pytest.mark.parametrize("name", sorted(ATOMIC))
+@pytest.mark.parametrize("name", ToyWorld().behaviors)
 def test_the_atomic_behaviours_keep_the_contract_in_the_toy_world(name):
     check_behaviour(make_atomic(name), ToyWorld())
 
