@@ -52,6 +52,11 @@ def _params(items: list[str]) -> dict:
     return out
 
 
+def _world(name: str) -> dict:
+    """A world named on the command line by id (or by an old kind name)."""
+    return {"id": worlds.KIND_IDS.get(name, name), "params": {}}
+
+
 def _tick_bar(progress: Progress, total_s: float, tick_s: float):
     task = progress.add_task("simulated s", total=total_s)
 
@@ -82,8 +87,8 @@ def _replay(args: argparse.Namespace) -> tuple[int, list[str]]:
 @_checked
 def _eval(args: argparse.Namespace) -> tuple[int, list[str]]:
     lines: list[str] = []
-    spec = demonstration.load(args.demo)["world"] if args.demo else {"kind": args.world, "params": {}}
-    spec = {"kind": spec["kind"], "params": {**spec["params"], **_params(args.param)}}
+    spec = worlds.check_spec(demonstration.load(args.demo)["world"] if args.demo else _world(args.world))
+    spec = {"id": spec["id"], "params": {**spec["params"], **_params(args.param)}}
     band = tuple(float(v) for v in args.stop_band.split(","))
     if len(band) != 2:
         raise CommandError(f"--stop-band: expected MIN,MAX in metres, got {args.stop_band!r}")
@@ -110,7 +115,7 @@ def _record(args: argparse.Namespace) -> tuple[int, list[str]]:
     from teleop import recording
     from teleop.demonstrators import HUMAN_REACTION_S, ExpertDemonstrator, NoviceDemonstrator
 
-    spec = {"kind": args.world, "params": _params(args.param)}
+    spec = {**_world(args.world), "params": _params(args.param)}
     if args.demonstrator == "expert":
         demonstrator = ExpertDemonstrator(reaction_s=HUMAN_REACTION_S if args.reaction_s is None else args.reaction_s)
     else:
@@ -152,11 +157,11 @@ def add_eval_parser(subparsers) -> None:
     p = subparsers.add_parser("eval", help="run a library automaton from start poses; success and time to reach")
     p.add_argument("name", help="the automaton")
     p.add_argument("--library", required=True, help="the library file")
-    p.add_argument("--world", choices=worlds.KINDS, default="humanoid", help="world kind (default: humanoid)")
-    p.add_argument("--demo", help="take the world kind and parameters from this demonstration file instead")
+    p.add_argument("--world", default="humanoid/BallField-v1", help="world id (`hfa worlds` lists them; default: humanoid/BallField-v1)")
+    p.add_argument("--demo", help="take the world and its parameters from this demonstration file instead")
     p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
                    help="world parameter (JSON value), e.g. servo_noise=true for run-to-run variation on the humanoid")
-    p.add_argument("--starts", default="1,2,3", help='start poses: "1,2,3" or "x,y,yaw;x,y,yaw" (metres, radians)')
+    p.add_argument("--starts", default="1,2,3", help='the world\'s starts: "1,2,3", "random" (drawn from each seed), names, or "x,y,yaw;x,y,yaw"')
     p.add_argument("--trials", type=int, default=10, help="trials per start pose")
     p.add_argument("--time-limit", type=float, default=120.0, help="simulated seconds per trial")
     p.add_argument("--goal", choices=evaluation.GOALS, default="reach",
@@ -176,7 +181,7 @@ def add_record_parser(subparsers) -> None:
     p = subparsers.add_parser("record-demo", help="record a shipped demonstration with the scripted expert")
     p.add_argument("recipe", choices=sorted(RECIPES))
     p.add_argument("--out", required=True, help="the demonstration file to write")
-    p.add_argument("--world", choices=worlds.KINDS, default="humanoid", help="world kind (default: humanoid)")
+    p.add_argument("--world", default="humanoid/BallField-v1", help="world id (`hfa worlds` lists them; default: humanoid/BallField-v1)")
     p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE", help="world parameter (JSON value)")
     p.add_argument("--demonstrator", choices=["expert", "novice"], default="expert", help="who teaches the servo (default: expert)")
     p.add_argument("--reaction-s", type=float, help="the demonstrator's reaction delay (default: expert 0.3 s, novice 0.6 s)")

@@ -1,6 +1,6 @@
 """Demonstration files: the directives of one or more sessions, enough to replay them exactly.
 
-A demonstration is the world (kind and parameters; every phase runs in the same world) and a list
+A demonstration is the world (registry id and parameters; every phase runs in the same world) and a list
 of phases, one per session, in order: each phase has the session's ``begin`` fields (automaton
 name, states, features, learner, seed, start, starting examples, the digests of the library
 automata it uses) and its directives stamped with the session's tick. Replaying a phase rebuilds
@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
@@ -76,7 +77,12 @@ def load(path: str | os.PathLike) -> dict[str, Any]:
         doc = loads_strict(text)
     except (ValueError, RecursionError) as exc:
         raise DemoError(f"{path}: not a valid JSON document: {exc}") from None
-    return check(doc, str(path))
+    doc = check(doc, str(path))
+    if worlds.is_legacy(doc["world"]):
+        spec = worlds.check_spec(doc["world"])
+        warnings.warn(f"{path}: world {doc['world']!r} is the old form, read as {spec!r}; write \"world\": {json.dumps(spec)} in the file "
+                      "to name it by id", stacklevel=2)
+    return doc
 
 
 def check(doc: Any, source: str) -> dict[str, Any]:

@@ -48,10 +48,9 @@ def run_episode(automaton: Automaton, world, *, time_limit_s: float, goal: str =
     """
     if goal not in GOALS:
         raise ValueError(f"goal must be one of {GOALS}, got {goal!r}")
-    fallen = getattr(world, "fallen", lambda: False)
     still_s = 0.0
     automaton.start(world)
-    while world.time_s < time_limit_s - 1e-9 and not world.reached() and not fallen() and still_s < hold_s - 1e-9:
+    while world.time_s < time_limit_s - 1e-9 and not worlds.ended(world) and still_s < hold_s - 1e-9:
         automaton.pulse(world)
         world.tick()
         if goal == "stop":
@@ -62,7 +61,7 @@ def run_episode(automaton: Automaton, world, *, time_limit_s: float, goal: str =
         out["success"] = out["reached"] and not out["fell"]
     else:
         low, high = stop_band_m
-        out["success"] = still_s >= hold_s - 1e-9 and not out["fell"] and low < out["final_distance_m"] < high
+        out["success"] = still_s >= hold_s - 1e-9 and not out["fell"] and out["final_distance_m"] is not None and low < out["final_distance_m"] < high
     return out
 
 
@@ -111,7 +110,7 @@ def evaluate(library: str, name: str, *, world: Mapping[str, Any], starts: Seque
         per_start[label] = {"start": start, "n_trials": trials, "n_success": len(times), "success_rate": len(times) / trials,
                             "median_time_s": _median(times), "n_reached": sum(r["reached"] for r in results),
                             "n_fell": sum(r["fell"] for r in results),
-                            "median_final_distance_m": _median([r["final_distance_m"] for r in results])}
+                            "median_final_distance_m": _median([r["final_distance_m"] for r in results if r["final_distance_m"] is not None])}
         rows += [{"start": label, "trial": i, **r} for i, r in enumerate(results)]
     times = [r["time_s"] for r in rows if r["success"]]
     return {"name": name, "library": str(library), "world": world, "goal": goal, **({"stop_band_m": [low, high]} if goal == "stop" else {}),
@@ -154,6 +153,6 @@ def plot(figures: Mapping[str, Any], path: str | Path) -> None:
         ax.set_xlabel("time to reach (s)" if figures["goal"] == "reach" else "time to stop (s)")
         ax.set_ylim(0, top)
     axes[0][0].set_ylabel("runs")
-    fig.suptitle(f"{figures['name']} ({figures['world']['kind']} world)", fontsize=10)
+    fig.suptitle(f"{figures['name']} ({figures['world']['id']})", fontsize=10)
     fig.tight_layout()
     save_figure(fig, path)

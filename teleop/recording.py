@@ -114,5 +114,5 @@ def record(recipe: str, *, world: Mapping[str, Any], library: str | os.PathLike,
         sessions = RECIPES[recipe](w, spec, library, demonstrator=demonstrator, journal_dir=journal_dir, on_tick=on_tick)
     finally:
         worlds.close(w)
-    note = f"recorded by `hfa record-demo {recipe} --world {spec['kind']}` with {describe(demonstrator)}"
+    note = f"recorded by `hfa record-demo {recipe} --world {spec['id']}` with {describe(demonstrator)}"
     return demonstration.build(spec, sessions, note=note)

@@ -16,6 +16,7 @@ from typing import Any
 from hfa.automaton import START
 from teleop.demonstrators import Demonstrator
 from teleop.session import Session
+from teleop import worlds
 from teleop.worlds import check_start
 
 
@@ -29,7 +30,7 @@ class Episode:
         test: The automaton drives and the demonstrator only corrects.
         time_limit_s: The episode ends after this much simulated time...
         end_state: ...or, if set, once the automaton has been in this state for ``hold_s``;
-            without it, when the robot reaches the ball (or falls).
+            without it, when the world's ground truth says the run succeeded or failed.
         hold_s: See ``end_state``.
     """
 
@@ -54,7 +55,7 @@ def episode_over(session: Session, episode: Episode) -> bool:
     if episode.end_state is not None:
         held_s = (session.tick - session.state_entered_tick) * session.tick_s
         return session.state == episode.end_state and held_s >= episode.hold_s - 1e-9
-    return bool(world.reached()) or bool(getattr(world, "fallen", lambda: False)())
+    return worlds.ended(world)
 
 
 def run(session: Session, demonstrator: Demonstrator, plan: list[Episode], *, save: bool = True,

@@ -1,11 +1,13 @@
-"""The world kinds a session, a demonstration or an evaluation can name, and what they share.
+"""How sessions, demonstrations and evaluations name a world, start it and judge it.
 
-A demonstration file or a journal says ``{"kind": "toy" | "humanoid", "params": {...}}``; this
-module builds that world, turns a start (``1``, ``2``, ``3`` or ``[x, y, yaw]``; ``None`` for the
-world's seeded default) into its reset options, and reads the ground truth an evaluation records
-(reached, fallen, distance to the ball). Both kinds use the paper's three start poses of
-:data:`humanoid.field.START_POSES`, so a toy-world evaluation is laid out like the humanoid's.
-The humanoid is imported only when asked for: it starts a physics engine.
+A demonstration file or a journal names its world by registry id and parameters,
+``{"id": "humanoid/BallField-v1", "params": {...}}`` (:mod:`hfa.registry`; ``hfa worlds`` lists
+the ids). Files written before the registry say ``{"kind": "toy" | "humanoid", "params"}``; they
+are read as the ids those kinds became (:data:`KIND_IDS`). A start is what the world's
+``reset(options={"start": ...})`` takes, in JSON form: None (the world's own seeded start), a
+number or a name of one of the world's starts, or a pose ``[x, y, yaw]``; the world refuses one
+it does not have when it is reset. Runs are judged by the world's ground truth
+(:class:`hfa.world.GroundTruth`), never by its features.
 """
 
 from __future__ import annotations
@@ -13,33 +15,29 @@ from __future__ import annotations
 import math
 from typing import Any, Mapping
 
-from hfa.toy import ToyWorld
-from hfa.world import World
-from humanoid.field import start_pose
+from hfa import registry
+from hfa.world import GroundTruth, World
 
-_TOY_PARAMS = ("tick_s", "forward_m_s", "turn_deg_s", "drift_deg_s", "ball_radius_m", "reach_m")
-_HUMANOID_PARAMS = ("tick_s", "vision_hz", "servo_noise", "ball_height_m", "pixel_noise_sd")
-"""``pixel_noise_sd`` is the camera's pixel noise (:class:`humanoid.vision.StereoVision` ``noise_sd``, 0..255 units)."""
-KINDS = ("toy", "humanoid")
+KIND_IDS = {"toy": "hfa/Toy-v0", "humanoid": "humanoid/BallField-v1"}
+"""The world kinds of files older than the registry, and the ids they are read as."""
+KINDS = tuple(KIND_IDS)
 
 
 def check_start(start: Any, where: str = "start") -> Any:
-    """A start in its JSON form (None, 1, 2, 3 or [x, y, yaw]); ValueError names ``where``."""
-    if start is None:
-        return None
-    try:
-        pose = start_pose(tuple(start) if isinstance(start, list) else start)
-    except ValueError as exc:
-        raise ValueError(f"{where}: {exc}") from None
-    return start if isinstance(start, int) else [float(v) for v in pose]
+    """A start in its JSON form (None, a number, a name or [x, y, yaw]); ValueError names ``where``."""
+    if start is None or (isinstance(start, int) and not isinstance(start, bool) and start >= 0) or (isinstance(start, str) and start):
+        return start
+    if isinstance(start, (list, tuple)) and start and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in start):
+        return [float(v) for v in start]
+    raise ValueError(f"{where}: expected a start number or name, or a pose [x, y, yaw], got {start!r}")
 
 
 def parse_starts(text: str) -> list[Any]:
-    """``"1,2,3"`` or ``"x,y,yaw;x,y,yaw"`` (a single pose needs a ``;`` or a decimal point) as starts."""
+    """``"1,2,3"``, ``"random"``, ``"key,door"`` or ``"x,y,yaw;x,y,yaw"`` (a single pose needs a ``;`` or a decimal point) as starts."""
     if ";" in text or "." in text or "-" in text:
-        starts = [[float(v) for v in part.split(",")] for part in text.split(";") if part.strip()]
+        starts: list[Any] = [[float(v) for v in part.split(",")] for part in text.split(";") if part.strip()]
     else:
-        starts = [int(v) for v in text.split(",") if v.strip()]
+        starts = [None if v.strip() == "random" else int(v) if v.strip().isdigit() else v.strip() for v in text.split(",") if v.strip()]
     if not starts:
         raise ValueError(f"--starts: no start in {text!r}")
     return [check_start(s, f"--starts {text!r}") for s in starts]
@@ -49,80 +47,74 @@ def start_label(start: Any) -> str:
     """How a start is named in results and plots."""
     if start is None:
         return "random"
-    if isinstance(start, int):
+    if isinstance(start, (int, str)):
         return str(start)
     return ",".join(f"{v:g}" for v in start)
 
 
 def check_spec(spec: Any, where: str = "world") -> dict[str, Any]:
-    """A world spec ``{"kind", "params"}`` with known kind and parameter names; ValueError names the field."""
-    if not isinstance(spec, Mapping):
-        raise ValueError(f"{where}: must be an object with 'kind' and 'params', got {spec!r}")
-    unknown = set(spec) - {"kind", "params"}
-    if unknown:
-        raise ValueError(f"{where}: unknown keys {sorted(unknown)}")
-    kind = spec.get("kind")
-    if kind not in KINDS:
-        raise ValueError(f"{where}.kind: must be one of {list(KINDS)}, got {kind!r}")
-    params = spec.get("params", {})
-    allowed = _TOY_PARAMS if kind == "toy" else _HUMANOID_PARAMS
-    if not isinstance(params, Mapping):
-        raise ValueError(f"{where}.params: must be an object, got {params!r}")
-    for key, value in params.items():
-        if key not in allowed:
-            raise ValueError(f"{where}.params.{key}: not a parameter of the {kind} world; known: {list(allowed)}")
-        if isinstance(value, bool) != (key == "servo_noise") or not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise ValueError(f"{where}.params.{key}: {value!r} is not a valid value")
-    return {"kind": kind, "params": dict(params)}
+    """A world named ``{"id", "params"}`` (or an old ``{"kind", "params"}``), checked against the registry.
+
+    Returns the id form; ValueError names the field, and an unknown id lists the known ones.
+    """
+    if isinstance(spec, Mapping) and "kind" in spec and "id" not in spec:
+        if set(spec) - {"kind", "params"}:
+            raise ValueError(f"{where}: unknown keys {sorted(set(spec) - {'kind', 'params'})}")
+        if spec["kind"] not in KIND_IDS:
+            raise ValueError(f"{where}.kind: must be one of {list(KINDS)} (files older than world ids), got {spec['kind']!r}")
+        spec = {"id": KIND_IDS[spec["kind"]], "params": spec.get("params", {})}
+    return registry.check_named(spec, where)
+
+
+def is_legacy(spec: Any) -> bool:
+    """True for a world named the old way, by kind."""
+    return isinstance(spec, Mapping) and "kind" in spec and "id" not in spec
 
 
 def tick_s(spec: Mapping[str, Any]) -> float:
-    """Seconds per tick of the world a spec describes (both kinds default to 0.1 s)."""
-    return float(check_spec(spec)["params"].get("tick_s", 0.1))
+    """Seconds per tick of the world a spec describes (its ``tick_s`` parameter, or that parameter's default)."""
+    spec = check_spec(spec)
+    declared = {p.name: p.default for p in registry.spec(spec["id"]).params}
+    return float(spec["params"].get("tick_s", declared.get("tick_s") or 0.1))
 
 
 def make_world(spec: Mapping[str, Any]) -> World:
     """Build the world a spec describes (checked first)."""
     spec = check_spec(spec)
-    if spec["kind"] == "toy":
-        return ToyWorld(**spec["params"])
-    from humanoid.vision import StereoVision
-    from humanoid.world import HumanoidWorld
-
-    params = dict(spec["params"])
-    noise_sd = params.pop("pixel_noise_sd", 0.0)
-    return HumanoidWorld(**params, vision=StereoVision(noise_sd=noise_sd))
+    return registry.make(spec["id"], **spec["params"])
 
 
-def kind_of(world: World) -> str | None:
-    """The kind name of a world built here, or None for any other world."""
-    if type(world) is ToyWorld:
-        return "toy"
-    if type(world).__name__ == "HumanoidWorld" and type(world).__module__ == "humanoid.world":
-        return "humanoid"
-    return None
+def name_of(world: World) -> dict[str, Any] | None:
+    """The ``{"id", "params"}`` of a world made by the registry, or None."""
+    return world.spec.to_dict() if world.spec is not None else None
 
 
 def reset(world: World, *, seed: int, start: Any) -> None:
     """Reset ``world`` with the given seed at a start (None: the world's own seeded start)."""
     start = check_start(start)
-    kind = kind_of(world)
-    if start is None:
-        world.reset(seed=seed)
-    elif kind == "toy":
-        world.reset(seed=seed, options={"pose": start_pose(tuple(start) if isinstance(start, list) else start)})
-    else:
-        world.reset(seed=seed, options={"start": tuple(start) if isinstance(start, list) else start})
+    world.reset(seed=seed, options=None if start is None else {"start": tuple(start) if isinstance(start, list) else start})
+
+
+def judged(world: World) -> GroundTruth:
+    """The world's ground truth interface; a world without one cannot be judged."""
+    if not isinstance(world, GroundTruth):
+        raise ValueError(f"{type(world).__name__} has no ground truth (hfa.world.GroundTruth): runs in it cannot be judged")
+    return world
+
+
+def ended(world: World) -> bool:
+    """The run is over by the ground truth: success or failure."""
+    truth = judged(world).truth()
+    return truth.success or truth.failure
 
 
 def outcome(world: World) -> dict[str, Any]:
-    """Ground truth at the end of a run: reached, fell, final distance to the ball (evaluation only)."""
-    distance = world.ball_distance_m() if hasattr(world, "ball_distance_m") else world.distance()
-    fell = bool(world.fallen()) if hasattr(world, "fallen") else False
-    return {"reached": bool(world.reached()), "fell": fell, "final_distance_m": round(float(distance), 4)}
+    """Ground truth at the end of a run: reached (success), fell (failure), final progress (the distance to the goal)."""
+    truth = judged(world).truth()
+    progress = None if truth.progress is None else round(float(truth.progress), 4)
+    return {"reached": bool(truth.success), "fell": bool(truth.failure), "final_distance_m": progress}
 
 
 def close(world: World) -> None:
     """Release what the world holds (the humanoid's physics client)."""
-    if hasattr(world, "close"):
-        world.close()
+    world.close()

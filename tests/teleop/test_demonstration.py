@@ -70,12 +70,14 @@ def _write(tmp_path, doc):
 
 @pytest.mark.parametrize("edit, message", [
     (lambda d: d.update(format_version=2), r"format/format_version: this toolkit reads 'hfa-demo' version 1, the file says 'hfa-demo' version 2"),
-    (lambda d: d["world"].update(kind="mars"), r"world.kind: must be one of \['toy', 'humanoid'\], got 'mars'"),
+    (lambda d: d["world"].update(id="mars/Rover-v0"), r"unknown world id 'mars/Rover-v0'; known: \[.*'hfa/Toy-v0'"),
+    (lambda d: d.update(world={"kind": "mars"}), r"world.kind: must be one of \['toy', 'humanoid'\] \(files older than world ids\), got 'mars'"),
+    (lambda d: d["world"]["params"].update(tick_s=-1), r"hfa/Toy-v0: world.params.tick_s: .*-1.0 is outside \[0.001, 1.0\]"),
     (lambda d: d["phases"][0]["events"][3].update(state="fly"), r"phases\[0\].events\[3\].state: 'fly' is not a state"),
     (lambda d: d["phases"][0]["events"][3].update(tick=-1), r"phases\[0\].events\[3\].tick: -1 is not a whole number"),
     (lambda d: d["phases"][0]["events"][2].update(tick=10**6), r"phases\[0\].events\[3\].tick: .* is before the previous record's tick"),
     (lambda d: d["phases"][0]["states"].update(left={"atomic": "fly"}), r"phases\[0\].states.left.atomic: unknown atomic behaviour 'fly'"),
-    (lambda d: d["phases"][0].update(start=[9, 9, 0]), r"phases\[0\].start: start: \(9.0, 9.0\) is off the field"),
+    (lambda d: d["phases"][0].update(start=[True]), r"phases\[0\].start: expected a start number or name, or a pose \[x, y, yaw\], got \[True\]"),
     (lambda d: d["phases"][0].pop("seed"), r"phases\[0\]: missing fields \['seed'\]"),
     (lambda d: d["phases"][0]["events"].append({"op": "exec", "tick": 10**7}), r"phases\[0\].events\[\d+\].op: must be one of"),
 ])

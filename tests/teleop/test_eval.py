@@ -46,7 +46,7 @@ def test_eval_takes_the_world_from_a_demonstration_and_poses_as_numbers(trained,
     assert main(["eval", "ball_servo", "--library", str(trained), "--demo", str(demo), "--starts=-1.4,0,-0.35;", "--trials", "1",
                  "--jobs", "1", "--json"]) == 0
     figures = json.loads(capsys.readouterr().out)
-    assert figures["world"] == {"kind": "toy", "params": {"tick_s": 0.2}}
+    assert figures["world"] == {"id": "hfa/Toy-v0", "params": {"tick_s": 0.2}}
     assert list(figures["per_start"]) == ["-1.4,0,-0.35"]
 
 
@@ -58,7 +58,7 @@ def test_bad_starts_and_names_fail_with_one_line(trained, capsys):
     assert main(["eval", "nothing", "--library", str(trained), "--world", "toy"]) == 1
     assert "no automaton named 'nothing'" in capsys.readouterr().err
     assert main(["eval", "ball_servo", "--library", str(trained), "--world", "toy", "--param", "servo_noise=true"]) == 1
-    assert "world.params.servo_noise: not a parameter of the toy world" in capsys.readouterr().err
+    assert "hfa/Toy-v0: world.params.servo_noise: not a parameter of this world; known: [" in capsys.readouterr().err
     assert main(["eval", "ball_servo", "--library", str(trained), "--world", "toy", "--param", "tick_s"]) == 1
     assert "--param: expected KEY=VALUE, got 'tick_s'" in capsys.readouterr().err
     assert parse_starts("1,3") == [1, 3]
