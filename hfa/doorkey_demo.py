@@ -113,6 +113,8 @@ def go_to_plan(n_episodes: int, *, first_seed: int = 100) -> list[Episode]:
 
 
 TOP_PLAN = [Episode(200, "key"), Episode(201, "key", test=True)]
+GO_TO_EPISODES = 18
+"""Episodes of the shipped go_to demonstration (``hfa doorkey`` shows it is about where the hierarchy reaches 100%)."""
 MAX_STEPS = 200
 
 

@@ -23,7 +23,7 @@ from hfa.files import loads_strict, write_atomic
 from hfa.world import World
 from teleop import worlds
 from teleop.errors import DemoError, Error
-from teleop.events import BEGIN_FIELDS, check_begin, check_event, check_name, examples_digest, state_names
+from teleop.events import BEGIN_FIELDS, OPTIONAL_BEGIN_FIELDS, check_begin, check_event, check_name, examples_digest, state_names
 from teleop.session import Session
 
 FORMAT = "hfa-demo"
@@ -113,10 +113,10 @@ def _check(doc: Any) -> dict[str, Any]:
         if not isinstance(phase, dict):
             raise ValueError(f"{where}: must be an object")
         missing = [k for k in PHASE_FIELDS if k not in phase]
-        unknown = set(phase) - set(PHASE_FIELDS)
+        unknown = set(phase) - set(PHASE_FIELDS) - set(OPTIONAL_BEGIN_FIELDS)
         if missing or unknown:
             raise ValueError(f"{where}: missing fields {missing}, unknown fields {sorted(unknown)}")
-        check_begin({**{k: phase[k] for k in BEGIN_FIELDS if k != "world"}, "world": world}, where)
+        check_begin({**{k: phase[k] for k in (*BEGIN_FIELDS, *OPTIONAL_BEGIN_FIELDS) if k != "world" and k in phase}, "world": world}, where)
         events = phase["events"]
         if not isinstance(events, list) or len(events) > 1_000_000:
             raise ValueError(f"{where}.events: must be a list")
@@ -159,7 +159,7 @@ def replay(demo: Mapping[str, Any], *, library: str | os.PathLike, save_name: st
     out = []
     try:
         for i, phase in enumerate(demo["phases"]):
-            begin = {k: phase[k] for k in BEGIN_FIELDS if k != "world"} | {"world": demo["world"]}
+            begin = {k: phase[k] for k in (*BEGIN_FIELDS, *OPTIONAL_BEGIN_FIELDS) if k != "world" and k in phase} | {"world": demo["world"]}
             events = phase["events"]
             if save_name is not None and i == len(demo["phases"]) - 1:
                 begin["name"] = save_name

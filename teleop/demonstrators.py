@@ -149,3 +149,19 @@ class StopWhenBigDemonstrator:
     def act(self, session) -> str | None:
         want = self.choose(session.state, _seen(session, self.reaction_s))
         return None if want == session.state else want
+
+
+class VectorDemonstrator:
+    """A ``choose(current, features)`` protocol that decides from the automaton's own feature vector, now.
+
+    For worlds that step by discrete moves (a grid), where a reaction delay is no part of the
+    task, and for parameterised features, which only the automaton's vector holds (bound to its
+    targets: ``facing(target=$target)``).
+    """
+
+    def __init__(self, protocol) -> None:
+        self.protocol = protocol
+
+    def act(self, session) -> str | None:
+        want = self.protocol.choose(session.state, session.automaton.observe(session.world))
+        return None if want == session.state else want

@@ -24,7 +24,7 @@ OPS = ("reset", "direct", "test", "train", "undo", "forget", "save")
 """The directives, in the order the session's methods are documented."""
 
 _FIELDS = {
-    "reset": {"seed", "start"},
+    "reset": {"seed", "start", "bindings"},
     "direct": {"state", "examples"},
     "test": set(),
     "train": set(),
@@ -32,8 +32,10 @@ _FIELDS = {
     "forget": {"examples"},
     "save": {"name"},
 }
-_OPTIONAL = {"direct": {"examples"}, "undo": {"removed"}}
+_OPTIONAL = {"direct": {"examples"}, "undo": {"removed"}, "reset": {"bindings"}}
 BEGIN_FIELDS = ("name", "states", "features", "learner", "examples", "uses", "seed", "start", "world")
+OPTIONAL_BEGIN_FIELDS = ("parameters", "bindings")
+"""A parameterised automaton's own parameters, and what they are bound to in the first episode."""
 MAX_EVENTS = 1_000_000
 
 
@@ -104,7 +106,7 @@ def check_begin(begin: Any, where: str) -> dict[str, Any]:
     if not isinstance(begin, Mapping):
         raise ValueError(f"{where}: must be an object")
     missing = [k for k in BEGIN_FIELDS if k not in begin]
-    unknown = set(begin) - set(BEGIN_FIELDS) - {"op", "seq", "library", "format", "format_version"}
+    unknown = set(begin) - set(BEGIN_FIELDS) - set(OPTIONAL_BEGIN_FIELDS) - {"op", "seq", "library", "format", "format_version"}
     if missing or unknown:
         raise ValueError(f"{where}: missing fields {missing}, unknown fields {sorted(unknown)}")
     check_name(begin["name"], f"{where}.name")
@@ -114,6 +116,9 @@ def check_begin(begin: Any, where: str) -> dict[str, Any]:
     for s, ref in states.items():
         if s in (START, *FLAGS):
             raise ValueError(f"{where}.states.{s}: the name is reserved")
+        if isinstance(ref, Mapping) and "bindings" in ref:
+            _bindings(ref["bindings"], f"{where}.states.{s}.bindings")
+            ref = {k: v for k, v in ref.items() if k != "bindings"}
         if not isinstance(ref, Mapping) or len(ref) != 1 or next(iter(ref)) not in ("atomic", "automaton") or not isinstance(next(iter(ref.values())), str):
             raise ValueError(f'{where}.states.{s}: must be {{"atomic": NAME}} or {{"automaton": NAME}}, got {ref!r}')
         if "atomic" in ref and ref["atomic"] not in ATOMIC:
@@ -121,10 +126,17 @@ def check_begin(begin: Any, where: str) -> dict[str, Any]:
     if not isinstance(begin["features"], list):
         raise ValueError(f"{where}.features: must be a list of feature declarations")
     for i, raw in enumerate(begin["features"]):
+        if isinstance(raw, Mapping) and "bindings" in raw:
+            _bindings(raw["bindings"], f"{where}.features[{i}].bindings")
+            raw = {k: v for k, v in raw.items() if k != "bindings"}
         try:
             Feature.from_dict(raw)
         except Error as exc:
             raise ValueError(f"{where}.features[{i}]: {exc}") from None
+    params = begin.get("parameters", [])
+    if not isinstance(params, list) or not all(isinstance(p, str) and p for p in params):
+        raise ValueError(f"{where}.parameters: must be a list of parameter names, got {params!r}")
+    _bindings(begin.get("bindings", {}), f"{where}.bindings")
     learner = begin["learner"]
     if not isinstance(learner, Mapping) or set(learner) - set(TransitionLearner().get_params()):
         raise ValueError(f"{where}.learner: must be an object with keys among {sorted(TransitionLearner().get_params())}, got {learner!r}")
@@ -141,6 +153,11 @@ def check_begin(begin: Any, where: str) -> dict[str, Any]:
     if begin["world"] is not None:
         check_spec(begin["world"], f"{where}.world")
     return dict(begin)
+
+
+def _bindings(value: Any, where: str) -> None:
+    if not isinstance(value, Mapping) or not all(isinstance(k, str) and isinstance(v, str) and v for k, v in value.items()):
+        raise ValueError(f"{where}: must map parameters to target names, got {value!r}")
 
 
 def check_event(event: Any, where: str, states: tuple[str, ...], after_tick: int = 0) -> dict[str, Any]:
@@ -161,6 +178,7 @@ def check_event(event: Any, where: str, states: tuple[str, ...], after_tick: int
     if op == "reset":
         _int(event["seed"], f"{where}.seed")
         check_start(event["start"], f"{where}.start")
+        _bindings(event.get("bindings", {}), f"{where}.bindings")
     elif op == "direct":
         if event["state"] not in states:
             raise ValueError(f"{where}.state: {event['state']!r} is not a state; states: {list(states)}")

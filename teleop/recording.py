@@ -12,6 +12,10 @@ it drives, from the paper's three start poses:
 * ``monolithic-approach-and-stop``: the same task as one 5-state automaton over the episodes of
   both hierarchy phases (the paper's comparison; not shipped). A novice's mistakes apply to the
   servo phase only; the stop rule is always the expert's.
+* ``doorkey`` (world ``hfa/DoorKey-v0``): phase 1 teaches the parameterised ``go_to(target)``
+  once, over episodes bound in turn to the key, the door and the goal; phase 2 teaches ``doorkey``
+  with go_to(key), pickup, go_to(door), toggle, go_to(goal) and forward (see
+  :mod:`hfa.doorkey_demo`; its scripted teachers decide from the features alone).
 """
 
 from __future__ import annotations
@@ -21,7 +25,7 @@ from pathlib import Path
 from typing import Any, Callable, Mapping
 
 from teleop import demonstration, worlds
-from teleop.demonstrators import ExpertDemonstrator, NoviceDemonstrator, StopWhenBigDemonstrator, ball_size_at
+from teleop.demonstrators import ExpertDemonstrator, NoviceDemonstrator, StopWhenBigDemonstrator, VectorDemonstrator, ball_size_at
 from teleop.journal import Journal
 from teleop.script import Episode, run
 from teleop.session import Session
@@ -95,8 +99,29 @@ def monolithic_approach_and_stop(world, spec, library, *, demonstrator, journal_
     return [_play(s, teacher, plan, on_tick)]
 
 
+def doorkey(world, spec, library, *, demonstrator=None, journal_dir=None, on_tick=None) -> list[Session]:
+    """Record ``go_to(target)`` taught once, then ``doorkey`` using it three times (MiniGrid DoorKey)."""
+    from hfa import doorkey_demo as dk
+
+    go_to = dk.go_to_automaton()
+    plan = [Episode(seed=e.seed, start=e.start, test=e.test, bindings={"target": e.target}, until_flag=True, time_limit_s=20.0)
+            for e in dk.go_to_plan(dk.GO_TO_EPISODES)]
+    first = _session(world, spec, library, journal_dir, plan[0], name="go_to", states={s: s for s in dk.GO_TO_STATES},
+                     features=[{**u.feature.to_dict(), **({"bindings": dict(u.bindings)} if u.bindings else {})} for u in go_to.feature_uses[:-2]],
+                     parameters=go_to.parameters, bindings=plan[0].bindings)
+    _play(first, VectorDemonstrator(dk.GoToDemonstrator()), plan, on_tick)
+    top = dk.doorkey_automaton(go_to)
+    states = {name: ({"automaton": "go_to", "bindings": dict(st.bindings)} if st.behavior is go_to else st.behavior.name)
+              for name, st in top.states.items() if name != "start"}
+    top_plan = [Episode(seed=e.seed, start=e.start, test=e.test, time_limit_s=40.0) for e in dk.TOP_PLAN]
+    second = _session(world, spec, library, journal_dir, top_plan[0], name="doorkey", states=states,
+                      features=[{**u.feature.to_dict(), **({"bindings": dict(u.bindings)} if u.bindings else {})} for u in top.feature_uses[:-2]])
+    _play(second, VectorDemonstrator(dk.DoorKeyDemonstrator()), top_plan, on_tick)
+    return [first, second]
+
+
 RECIPES: dict[str, Callable[..., list[Session]]] = {"ball-servo": ball_servo, "approach-and-stop": approach_and_stop,
-                                                    "monolithic-approach-and-stop": monolithic_approach_and_stop}
+                                                    "monolithic-approach-and-stop": monolithic_approach_and_stop, "doorkey": doorkey}
 
 
 def record(recipe: str, *, world: Mapping[str, Any], library: str | os.PathLike, demonstrator=None, journal_dir=None,
@@ -114,5 +139,6 @@ def record(recipe: str, *, world: Mapping[str, Any], library: str | os.PathLike,
         sessions = RECIPES[recipe](w, spec, library, demonstrator=demonstrator, journal_dir=journal_dir, on_tick=on_tick)
     finally:
         worlds.close(w)
-    note = f"recorded by `hfa record-demo {recipe} --world {spec['id']}` with {describe(demonstrator)}"
+    teacher = "the scripted teachers of hfa.doorkey_demo (deciding from the features)" if recipe == "doorkey" else describe(demonstrator)
+    note = f"recorded by `hfa record-demo {recipe} --world {spec['id']}` with {teacher}"
     return demonstration.build(spec, sessions, note=note)

@@ -32,6 +32,9 @@ class Episode:
         end_state: ...or, if set, once the automaton has been in this state for ``hold_s``;
             without it, when the world's ground truth says the run succeeded or failed.
         hold_s: See ``end_state``.
+        bindings: What the automaton's parameters are bound to in this episode (None: as before).
+        until_flag: The episode ends when the automaton raises its done or failed flag (a
+            sub-behaviour such as ``go_to(target)`` taught on its own).
     """
 
     seed: int
@@ -40,6 +43,8 @@ class Episode:
     time_limit_s: float = 60.0
     end_state: str | None = None
     hold_s: float = 2.0
+    bindings: dict[str, str] | None = None
+    until_flag: bool = False
 
     def __post_init__(self) -> None:
         check_start(self.start, "episode start")
@@ -51,6 +56,8 @@ def episode_over(session: Session, episode: Episode) -> bool:
     """True when the episode has ended by its plan."""
     world = session.world
     if world.time_s >= episode.time_limit_s - 1e-9:
+        return True
+    if episode.until_flag and (session.automaton.done or session.automaton.failed):
         return True
     if episode.end_state is not None:
         held_s = (session.tick - session.state_entered_tick) * session.tick_s
@@ -79,7 +86,7 @@ def run(session: Session, demonstrator: Demonstrator, plan: list[Episode], *, sa
             if session.episode + 1 == len(plan):
                 break
             following = plan[session.episode + 1]
-            session.reset(seed=following.seed, start=following.start)
+            session.reset(seed=following.seed, start=following.start, bindings=following.bindings)
             continue
         fresh_start = session.state == START and session.state_entered_tick == session.tick
         if session.last_directive_tick != session.tick and not (episode.test and fresh_start):

@@ -29,14 +29,15 @@ from collections import deque
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Sequence
 
-from hfa.automaton import Automaton
+from hfa.automaton import Automaton, FeatureUse, State
 from hfa.behaviors.atomic import ATOMIC, make_atomic
 from hfa.features import Feature
 from hfa.learners.blame import blame as blame_examples
 from hfa.learners.examples import Example, ExampleSet
 from hfa.learners.transition import TransitionLearner
 from hfa.library import Library
-from hfa.training import Trainer
+from hfa.errors import UnboundParameter
+from hfa.training import Trainer, check_bindings
 from hfa.world import World
 from teleop import worlds
 from teleop.errors import ReplayDiverged, SessionError
@@ -49,21 +50,42 @@ HISTORY_TICKS = 64
 
 def choices(world: World, library: str | Path | None = None) -> dict[str, list]:
     """What a new session may be made of: atomic behaviours, the library's automata, the world's features."""
-    return {"atomic": sorted(ATOMIC), "automata": Library(library).names() if library is not None else [],
-            "features": [f.to_dict() for f in world.features]}
+    return {"atomic": sorted(world.behaviors), "automata": Library(library).names() if library is not None else [],
+            "features": [f.to_dict() for f in world.features], "targets": list(world.targets)}
 
 
-def _state_ref(name: str, ref: Any) -> dict[str, str]:
+def _state_ref(name: str, ref: Any) -> dict[str, Any]:
     if isinstance(ref, str):
         ref = {"atomic": ref}
+    bindings = ref.get("bindings", {}) if isinstance(ref, Mapping) else {}
+    if isinstance(ref, Mapping):
+        ref = {k: v for k, v in ref.items() if k != "bindings"}
     if not isinstance(ref, Mapping) or len(ref) != 1:
         raise SessionError(f'state {name!r}: give an atomic behaviour name or {{"atomic": NAME}} / {{"automaton": NAME}}, got {ref!r}')
+    if not isinstance(bindings, Mapping) or not all(isinstance(k, str) and isinstance(v, str) and v for k, v in bindings.items()):
+        raise SessionError(f"state {name!r}: bindings must map parameters to target names, got {bindings!r}")
     (kind, target), = ref.items()
     if kind not in ("atomic", "automaton") or not isinstance(target, str):
         raise SessionError(f'state {name!r}: give {{"atomic": NAME}} or {{"automaton": NAME}}, got {ref!r}')
     if kind == "atomic" and target not in ATOMIC:
         raise SessionError(f"state {name!r}: unknown atomic behaviour {target!r}; known: {sorted(ATOMIC)}")
-    return {kind: target}
+    return {kind: target, **({"bindings": dict(bindings)} if bindings else {})}
+
+
+def _feature_use(f: Any, declared: Mapping[str, Feature]) -> FeatureUse:
+    """A chosen feature: a name, a :class:`Feature`, or its dict form with ``bindings`` (a parameterised one)."""
+    bindings: Mapping[str, str] = {}
+    if isinstance(f, Mapping):
+        bindings = f.get("bindings", {})
+        f = Feature.from_dict({k: v for k, v in f.items() if k != "bindings"})
+    key = f.name if isinstance(f, Feature) else f
+    if key not in declared or (isinstance(f, Feature) and f != declared[key]):
+        raise SessionError(f"feature {key!r} is not one the world declares as such; it has {sorted(declared)}")
+    return FeatureUse(declared[key], dict(bindings))
+
+
+def _feature_dict(use: FeatureUse) -> dict[str, Any]:
+    return {**use.feature.to_dict(), **({"bindings": dict(use.bindings)} if use.bindings else {})}
 
 
 class Session:
@@ -73,8 +95,13 @@ class Session:
         world: The world the robot acts in (a :class:`hfa.world.World`).
         name: Name of the automaton being taught (its name in the library).
         states: State name -> behaviour: an atomic behaviour's name, ``{"atomic": NAME}`` or
-            ``{"automaton": NAME}`` (an automaton of ``library``).
-        features: The world features the automaton may use: names, or :class:`Feature` s.
+            ``{"automaton": NAME}`` (an automaton of ``library``), with ``"bindings"`` for a
+            parameterised one (``{"automaton": "go_to", "bindings": {"target": "key"}}``).
+        features: The world features the automaton may use: names, :class:`Feature` s, or the
+            dict form with ``"bindings"`` for a parameterised feature (to a target or ``"$param"``).
+        parameters: The new automaton's own parameters (``go_to(target)``).
+        bindings: What they are bound to in the first episode (targets of the world); every
+            :meth:`reset` may bind them anew.
         library: The library file automata states come from and :meth:`save` writes to.
         learner: :class:`hfa.learners.TransitionLearner` parameters (default: per-state trees, argmax).
         examples: Examples to start from (JSON form), as :meth:`reopen` passes them.
@@ -84,9 +111,10 @@ class Session:
         observers: Called with every record, the ``begin`` record first.
     """
 
-    def __init__(self, world: World, *, name: str, states: Mapping[str, Any], features: Sequence[str | Feature] = (),
+    def __init__(self, world: World, *, name: str, states: Mapping[str, Any], features: Sequence[Any] = (),
                  library: str | Path | None = None, learner: Mapping[str, Any] | None = None,
                  examples: Iterable[Mapping[str, Any]] = (), seed: int = 0, start: Any = None,
+                 parameters: Sequence[str] = (), bindings: Mapping[str, str] | None = None,
                  world_spec: Mapping[str, Any] | None = None, observers: Iterable[Observer] = ()) -> None:
         if not isinstance(world, World):
             raise TypeError(f"world must be an hfa.world.World, got {type(world).__name__}")
@@ -97,22 +125,20 @@ class Session:
         self.library = Path(library) if library is not None else None
         refs = {s: _state_ref(s, ref) for s, ref in states.items()}
         declared = {f.name: f for f in world.features}
-        chosen = []
-        for f in features:
-            key = f.name if isinstance(f, Feature) else f
-            if key not in declared or (isinstance(f, Feature) and f != declared[key]):
-                raise SessionError(f"feature {key!r} is not one the world declares as such; it has {sorted(declared)}")
-            chosen.append(declared[key])
+        chosen = [_feature_use(f, declared) for f in features]
+        unknown = [s for s, ref in refs.items() if "atomic" in ref and ref["atomic"] not in world.behaviors]
+        if unknown:
+            raise SessionError(f"states {unknown}: the world's body cannot perform them; its behaviours: {list(world.behaviors)}")
         behaviours, uses = {}, {}
         for s, ref in refs.items():
-            (kind, target), = ref.items()
+            (kind, target), = ((k, v) for k, v in ref.items() if k != "bindings")
             if kind == "atomic":
-                behaviours[s] = make_atomic(target)
+                behaviours[s] = State(make_atomic(target), ref.get("bindings", {}))
                 continue
             if self.library is None:
                 raise SessionError(f"state {s!r} is the automaton {target!r}, but the session has no library")
             lib = Library(self.library)
-            behaviours[s] = lib.load(target)
+            behaviours[s] = State(lib.load(target), ref.get("bindings", {}))
             uses[target] = entry_digest(lib.entry(target))
         learner = dict(learner or {})
         try:
@@ -120,16 +146,23 @@ class Session:
             model.validate()
         except (TypeError, ValueError) as exc:
             raise SessionError(f"learner: {exc}") from None
-        self.automaton = Automaton(name, behaviours, chosen, learner=model)
+        try:
+            self.automaton = Automaton(name, behaviours, chosen, parameters=tuple(parameters), learner=model)
+        except ValueError as exc:
+            raise SessionError(str(exc)) from None
         self.automaton.examples = ExampleSet.from_list(jsonable(list(examples)))
         self._begin = check_begin({
-            "op": "begin", "name": name, "states": refs, "features": [f.to_dict() for f in chosen],
+            "op": "begin", "name": name, "states": refs, "features": [_feature_dict(u) for u in chosen],
             "learner": model.get_params(), "examples": self.automaton.examples.to_list(), "uses": uses,
             "seed": seed, "start": worlds.check_start(start), "world": dict(world_spec) if world_spec else None,
             "library": str(self.library) if self.library else None,
+            **({"parameters": list(parameters), "bindings": dict(bindings or {})} if parameters or bindings else {}),
         }, "session")
         worlds.reset(world, seed=seed, start=start)
-        self.trainer = Trainer(self.automaton, world)
+        try:
+            self.trainer = Trainer(self.automaton, world, bindings=bindings)
+        except UnboundParameter as exc:
+            raise SessionError(str(exc)) from None
         self.tick = 0
         self.episode = 0
         self.last_transition: dict[str, Any] | None = None
@@ -152,13 +185,10 @@ class Session:
         ``add_states`` adds behaviours to the saved states (which lost the unused ones).
         """
         entry = Library(library).entry(name)
-        if entry["parameters"] or any(s["bindings"] for s in entry["states"].values()) or any("bindings" in f for f in entry["features"]):
-            raise SessionError(f"{library}: {name!r} uses parameters or bindings, which teleop sessions do not support")
-        states = {s: v["behavior"] for s, v in entry["states"].items()}
+        states = {s: {**v["behavior"], **({"bindings": v["bindings"]} if v["bindings"] else {})} for s, v in entry["states"].items()}
         states.update(add_states or {})
-        features = [Feature.from_dict(f) for f in entry["features"]]
-        return cls(world, name=name, states=states, features=features, library=library, learner=entry["learner"],
-                   examples=entry["examples"], **kwargs)
+        return cls(world, name=name, states=states, features=entry["features"], library=library, learner=entry["learner"],
+                   examples=entry["examples"], parameters=entry["parameters"], **kwargs)
 
     @classmethod
     def from_begin(cls, begin: Mapping[str, Any], *, world: World | None = None, library: str | Path | None = None,
@@ -180,9 +210,10 @@ class Session:
             if begin["world"] is None:
                 raise SessionError("the record names no world kind; pass the world to rebuild the session in")
             world = worlds.make_world(begin["world"])
-        session = cls(world, name=begin["name"], states=begin["states"], features=[Feature.from_dict(f) for f in begin["features"]],
+        session = cls(world, name=begin["name"], states=begin["states"], features=begin["features"],
                       library=library, learner=begin["learner"], examples=begin["examples"], seed=begin["seed"],
-                      start=begin["start"], world_spec=begin["world"], observers=observers)
+                      start=begin["start"], parameters=begin.get("parameters", ()), bindings=begin.get("bindings"),
+                      world_spec=begin["world"], observers=observers)
         session._owns_world = owns
         return session
 
@@ -253,17 +284,22 @@ class Session:
             })
 
     # -- directives ------------------------------------------------------------------------------
-    def reset(self, *, seed: int, start: Any = None) -> None:
-        """Start a new episode: reset the world (seed, start) and the automaton to its start state."""
+    def reset(self, *, seed: int, start: Any = None, bindings: Mapping[str, str] | None = None) -> None:
+        """Start a new episode: reset the world (seed, start) and the automaton to its start state (with new bindings if given)."""
         with self._lock:
+            if bindings is not None:
+                try:
+                    check_bindings(self.automaton, self.world, bindings)
+                except UnboundParameter as exc:
+                    raise SessionError(str(exc)) from None
             worlds.reset(self.world, seed=seed, start=start)
-            self.trainer.restart()
+            self.trainer.restart(bindings)
             self.episode += 1
             self._history.clear()
             self._history.append(jsonable(self.world.observe()))
             self.last_transition = None
             self.state_entered_tick = self.tick
-            self._emit("reset", seed=seed, start=worlds.check_start(start))
+            self._emit("reset", seed=seed, start=worlds.check_start(start), **({"bindings": dict(bindings)} if bindings is not None else {}))
 
     def direct(self, state: str) -> list[Example]:
         """Perform ``state``'s behaviour; store examples (a correction, back to training, if testing)."""
@@ -396,7 +432,7 @@ class Session:
             self.step(tick - self.tick)
             op = record["op"]
             if op == "reset":
-                self.reset(seed=record["seed"], start=record["start"])
+                self.reset(seed=record["seed"], start=record["start"], bindings=record.get("bindings"))
             elif op == "direct":
                 added = [e.to_dict() for e in self.direct(record["state"])]
                 if "examples" in record and jsonable(added) != jsonable(record["examples"]):
