@@ -180,8 +180,8 @@ def check_world(world: World, *, seed: int = 0, n_ticks: int = 3) -> None:
     """
     try:
         _check_world(world, seed, n_ticks)
-    except (FeatureError, KeyError, TypeError, ValueError) as exc:
-        raise Error(f"{type(world).__name__}: {exc}") from None
+    except (AttributeError, FeatureError, KeyError, TypeError, ValueError) as exc:
+        raise Error(f"{type(world).__name__}: {type(exc).__name__}: {exc}") from None
 
 
 def _check_world(world: World, seed: int, n_ticks: int) -> None:

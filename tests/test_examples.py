@@ -18,3 +18,10 @@ def test_examples_train_save_and_reuse(tmp_path):
     assert automata["approach_and_stop"]["states"]["approach"]["behavior"] == {"automaton": "ball_servo"}
     stopped_m = float(done.stdout.rsplit("stopped ", 1)[1].split(" m")[0])
     assert 0.3 <= stopped_m <= 0.7
+
+
+def test_the_own_world_example_registers_checks_teaches_and_judges_its_world():
+    done = subprocess.run([sys.executable, EXAMPLES / "03_own_world.py"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    n_success = int(done.stdout.rsplit(", ", 1)[1].split("/")[0])
+    assert n_success >= 19
