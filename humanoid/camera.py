@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as p
+from humanoid._pybullet import pybullet as p
 
 from humanoid.quat import rotation_matrix, yaw_quat_wxyz
 

@@ -12,7 +12,7 @@ import contextlib
 import math
 from dataclasses import dataclass
 
-import pybullet as p
+from humanoid._pybullet import pybullet as p
 
 BALL_RADIUS_M = 0.05
 PILLAR_RADIUS_M = 0.03

@@ -50,7 +50,7 @@ SERVO_NOISE_RAD = 0.003
 
 def _pybullet():
     try:
-        import pybullet
+        from humanoid._pybullet import pybullet
     except ImportError as exc:  # pragma: no cover - depends on the installation
         raise DependencyNotInstalled("humanoid.robot needs pybullet: pip install pybullet") from exc
     return pybullet

@@ -101,7 +101,7 @@ class ServoBank:
                  specs: Sequence[ServoSpec], *, stiffness_1_s=60.0, deadband_rad=None, resolution_rad=None,
                  noise_rad: float = 0.0, lesions: Mapping[str, Lesion] | None = None,
                  rng: np.random.Generator | None = None):
-        import pybullet as p
+        from humanoid._pybullet import pybullet as p
 
         n = len(joint_indices)
         if not (len(names) == len(specs) == n):

@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import Any, Mapping
 
 import numpy as np
-import pybullet as p
+from humanoid._pybullet import pybullet as p
 
 from hfa.features import Feature
 from hfa.world import World

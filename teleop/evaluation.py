@@ -31,6 +31,17 @@ STOP_BAND_M = (0.15, 0.40)
 HOLD_S = 2.0
 """Goal ``stop``: standing still this long ends the run."""
 
+
+def reach_over(world) -> bool:
+    """Whether a reach run is over: the robot reached the ball or fell (the panel pauses there too)."""
+    return bool(world.reached()) or bool(getattr(world, "fallen", lambda: False)())
+
+
+def reach_success(outcome: Mapping[str, Any]) -> bool:
+    """Success of a reach run, from :func:`teleop.worlds.outcome`: reached without falling."""
+    return bool(outcome["reached"]) and not outcome["fell"]
+
+
 def active_leaf(behavior: Behavior) -> Behavior:
     """The atomic behaviour running at the bottom of a hierarchy."""
     while isinstance(behavior, Automaton):
@@ -48,10 +59,9 @@ def run_episode(automaton: Automaton, world, *, time_limit_s: float, goal: str =
     """
     if goal not in GOALS:
         raise ValueError(f"goal must be one of {GOALS}, got {goal!r}")
-    fallen = getattr(world, "fallen", lambda: False)
     still_s = 0.0
     automaton.start(world)
-    while world.time_s < time_limit_s - 1e-9 and not world.reached() and not fallen() and still_s < hold_s - 1e-9:
+    while world.time_s < time_limit_s - 1e-9 and not reach_over(world) and still_s < hold_s - 1e-9:
         automaton.pulse(world)
         world.tick()
         if goal == "stop":
@@ -59,7 +69,7 @@ def run_episode(automaton: Automaton, world, *, time_limit_s: float, goal: str =
     automaton.stop(world)
     out = {**worlds.outcome(world), "time_s": round(world.time_s, 3)}
     if goal == "reach":
-        out["success"] = out["reached"] and not out["fell"]
+        out["success"] = reach_success(out)
     else:
         low, high = stop_band_m
         out["success"] = still_s >= hold_s - 1e-9 and not out["fell"] and low < out["final_distance_m"] < high

@@ -17,11 +17,13 @@ import signal
 import sys
 import threading
 import time
+import traceback
 from collections import deque
 from pathlib import Path
 
 from teleop.panel_commands import Commands
-from teleop.panel_diagram import diagram_svg
+from teleop.panel_diagram import diagram_svg, tree_markdown
+from teleop.panel_gate import LOOPBACK, Guard, guarded_server
 from teleop.panel_gui import Controls
 from teleop.panel_library import LibraryOps
 from teleop.panel_scene import FollowCamera, make_scene
@@ -33,7 +35,8 @@ FRAME_S = 0.1
 """Wall seconds between two refreshes of the views."""
 TRAIL = 8
 """How many of the latest states the status line lists (a state held for one tick still shows)."""
-LOOPBACK = ("127.0.0.1", "localhost", "::1")
+BUDGET_S = 300.0
+"""The paper's novices had 5 minutes of training; the status line counts simulated time against it."""
 
 
 class Panel:
@@ -43,15 +46,16 @@ class Panel:
         self.server, self.world = server, world
         self.queue: queue.SimpleQueue = queue.SimpleQueue()
         self.trail: deque[str] = deque(maxlen=TRAIL)
+        self.beat = time.monotonic()
         offer = choices(world)
         self.controls = Controls(server, self.enqueue, behaviours=offer["atomic"], features=[f["name"] for f in offer["features"]])
         self.scene, self.follow = make_scene(server, world), FollowCamera()
         with self.controls.live:
             self.plots = FeaturePlots(server.gui, world.features, tick_s=world.tick_s)
         with self.controls.cameras:
-            self.cameras = CameraViews(server.gui, world) if has_cameras(world) else None
+            self.cameras = CameraViews(server, world) if has_cameras(world) else None
         self.controls.cameras.visible = self.cameras is not None
-        self._shown_svg = None
+        self._shown: dict[str, str] = {}
         library_ops = LibraryOps(library, self.controls, world)
         self.commands = Commands(self.controls, library_ops, world, world_spec, journal=journal, seed=seed)
         self._follow_world()
@@ -60,25 +64,43 @@ class Panel:
         """What every callback does: hand a command to the control loop."""
         self.queue.put((op, args))
 
+    def alive(self) -> dict:
+        """For the page: how long ago the loop last went round."""
+        return {"loop_age_s": round(time.monotonic() - self.beat, 1)}
+
     def run(self, stop: threading.Event) -> None:
-        """Carry out commands, tick and refresh until ``stop`` is set."""
+        """Carry out commands, tick and refresh until ``stop`` is set; no error in a command or a tick ends it."""
         cmd = self.commands
         due = shown = time.monotonic()
         while not stop.is_set():
+            self.beat = now = time.monotonic()
             while not self.queue.empty():
                 cmd.do(*self.queue.get())
-                self._follow_world()
+                self._guarded(self._follow_world)
                 self._track()
-            now = time.monotonic()
             if cmd.session is not None and not cmd.paused and now >= due:
-                cmd.session.step()
-                self._track()
-                self.plots.add(self.world.time_s, self.world.observe())
+                self._guarded(self._tick)
                 due = max(due + self.world.tick_s / cmd.speed, now)
             if now - shown >= FRAME_S:
-                self._show()
+                self._guarded(self._show)
                 shown = now
             stop.wait(max(0.0, min(due, shown + FRAME_S) - time.monotonic()))
+
+    def _guarded(self, step) -> None:
+        """Run one part of the loop; a failure pauses the clock and is shown in the page, the loop goes on."""
+        try:
+            step()
+        except Exception as exc:
+            traceback.print_exc()
+            self.commands.paused = True
+            self.controls.sim_note.content = f"**paused by an error in the control loop:** {type(exc).__name__}: {exc}"
+
+    def _tick(self) -> None:
+        cmd = self.commands
+        cmd.session.step()
+        self._track()
+        self.plots.add(self.world.time_s, self.world.observe())
+        cmd.check_end()
 
     def _follow_world(self) -> None:
         """After a command reset or rebuilt the world: redraw it, start the trail afresh."""
@@ -93,6 +115,11 @@ class Panel:
         if session is not None and (not self.trail or self.trail[-1] != session.state):
             self.trail.append(session.state)
 
+    def _set(self, handle, key: str, content: str) -> None:
+        """Send ``content`` only when it changed (every send is a message to every tab)."""
+        if self._shown.get(key) != content:
+            handle.content, self._shown[key] = content, content
+
     def _show(self) -> None:
         c, cmd = self.controls, self.commands
         self.scene.update()
@@ -103,59 +130,64 @@ class Panel:
         if self.cameras is not None:
             self.cameras.update()
         self.plots.update()
-        note = f"\n\n{cmd.message}" if cmd.message else ""
         if cmd.session is None:
-            c.status.content = "No session yet: resume the earlier one or start a new one." + note
+            self._set(c.status, "status", "No session yet: resume the earlier one or start a new one.")
             return
         snap, auto = cmd.session.snapshot(), cmd.session.automaton
-        svg = diagram_svg(tuple(snap["states"]), snap["state"], auto.examples, snap["distribution"] if auto.fitted else {}, snap["mode"])
-        if svg != self._shown_svg:
-            c.diagram.content, self._shown_svg = svg, svg
+        c.show_mode(snap["mode"])
+        self._set(c.diagram, "svg", diagram_svg(tuple(snap["states"]), snap["state"], auto.examples,
+                                                snap["distribution"] if auto.fitted else {}, snap["mode"]))
+        self._set(c.tree_md, "tree", tree_markdown(auto, snap["state"]))
         run = "paused" if cmd.paused else f"{cmd.speed:g}× real time"
-        c.status.content = (f"**{snap['name']}** · {snap['mode']} · state **{snap['state']}** · t = {snap['time_s']:.1f} s · "
-                            f"episode {snap['episode']} · {snap['n_examples']} examples · {run}\n\n"
-                            f"latest states: {' → '.join(self.trail)}\n\n{self._truth()}" + note)
+        self._set(c.status, "status", (
+            f"**{snap['name']}** · {snap['mode']} · state **{snap['state']}** · t = {snap['time_s']:.1f} s · episode {snap['episode']} · {run}\n\n"
+            f"{clock_line(cmd.session, self.world.tick_s)}\n\n"
+            f"latest states: {' → '.join(self.trail)}\n\n{cmd.ended or self._truth()}"))
 
     def _truth(self) -> str:
-        """Ground truth for the person watching (the automaton never sees it): the success test."""
-        truth = outcome(self.world)
-        flags = " · **reached the ball**" if truth["reached"] else ""
-        flags += " · **fallen: reset it**" if truth["fell"] else ""
-        return f"ball {truth['final_distance_m']:.2f} m away (ground truth){flags}"
+        """Ground truth for the person watching (the automaton never sees it)."""
+        return f"ball {outcome(self.world)['final_distance_m']:.2f} m away (ground truth)"
+
+
+def clock_line(session, tick_s: float, budget_s: float = BUDGET_S) -> str:
+    """The session's clock against the paper's training budget, and what has been taught."""
+    used_s = session.tick * tick_s
+    n_directives = sum(r["op"] == "direct" for r in session.records)
+    left = f"{_mmss(budget_s - used_s)} left" if used_s <= budget_s else f"{_mmss(used_s - budget_s)} over"
+    return (f"session clock {_mmss(used_s)} of the {_mmss(budget_s)} budget ({left}) · "
+            f"{len(session.automaton.examples)} examples · {n_directives} directives")
+
+
+def _mmss(seconds: float) -> str:
+    return f"{int(seconds // 60)}:{int(seconds % 60):02d}"
 
 
 def _interrupt(signum, frame) -> None:
     raise KeyboardInterrupt
 
 
-def exposure_warning(host: str, port: int) -> str | None:
-    """The warning for listening beyond loopback: the panel has no authentication."""
-    if host in LOOPBACK:
-        return None
-    return (f"warning: the panel has no authentication; anyone who can reach {host}:{port} can drive the robot "
-            "and change the library")
-
-
 def main(*, host: str = "127.0.0.1", port: int = 8080, library: str = "hfa-library.json", journal: str | None = None,
-         world: str = "humanoid", seed: int = 0) -> int:
-    """Serve the panel until interrupted (Ctrl-C or SIGTERM)."""
-    import viser
-
-    warning = exposure_warning(host, port)
-    if warning:
-        print(warning, file=sys.stderr)
+         world: str = "humanoid", seed: int = 0, load: str | None = None) -> int:
+    """Serve the panel until interrupted (Ctrl-C or SIGTERM); print the address to open, token included."""
     library_path = Path(library).absolute()
     journal_path = Path(journal) if journal else library_path.with_name(library_path.stem + ".journal.jsonl")
     spec = {"kind": world, "params": {}}
     sim = make_world(spec)
-    server = viser.ViserServer(host=host, port=port)
+    panel: Panel | None = None
+    guard = Guard(host=host, alive=lambda: panel.alive() if panel is not None else {"loop_age_s": 0.0})
+    server = guarded_server(guard, host=host, port=port)
     server.scene.set_up_direction("+z")
     stop = threading.Event()
     # SIGTERM ends the panel like Ctrl-C. The handler must not set ``stop``: it runs on the main
     # thread, which may be inside ``stop.wait()`` holding the event's lock (a deadlock).
     signal.signal(signal.SIGTERM, _interrupt)
     try:
-        Panel(server, sim, spec, library=library_path, journal=journal_path, seed=seed).run(stop)
+        panel = Panel(server, sim, spec, library=library_path, journal=journal_path, seed=seed)
+        if load is not None:
+            panel.enqueue("load", name=load, purpose="train")
+        where = "" if host in LOOPBACK else f" (listening on {host}; anyone with this address and token can drive the robot)"
+        print(f"hfa panel: open {guard.url()}{where}", flush=True)
+        panel.run(stop)
     except KeyboardInterrupt:
         pass
     finally:
@@ -172,7 +204,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--journal", help="the session journal (default: LIBRARY's name + .journal.jsonl)")
     p.add_argument("--world", choices=["humanoid", "toy"], default="humanoid", help="the simulated world")
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode")
-    p.set_defaults(func=lambda a: main(host=a.host, port=a.port, library=a.library, journal=a.journal, world=a.world, seed=a.seed))
+    p.add_argument("--load", metavar="NAME", help="reopen the library's automaton NAME for more training at start")
+    p.set_defaults(func=lambda a: main(host=a.host, port=a.port, library=a.library, journal=a.journal, world=a.world, seed=a.seed,
+                                       load=a.load))
 
 
 if __name__ == "__main__":

@@ -1,22 +1,47 @@
 """What the panel's commands do, carried out by the control loop between ticks, through the session.
 
 Each command of :mod:`teleop.panel_gui` is a method ``_op_<name>`` here; :meth:`Commands.do`
-runs one and turns a refusal into a message for the page instead of an exception in a viser
-worker thread. A new session is journaled from its first record; the journal of the previous
-one is kept beside it (``journal.1.jsonl``, ...), never overwritten.
+runs one and turns a refusal, or any failure, into a message in the note beside the control that
+was used, instead of an exception in the loop. Values from the page are checked here, whatever
+the page let through. A new session is journaled from its first record; the journal of the
+previous one is kept beside it (``journal.1.jsonl``, ...), never overwritten.
+
+An episode ends, as an ``hfa eval`` trial does, when the robot reaches the ball or falls
+(:func:`teleop.evaluation.reach_over`): the clock pauses and the page keeps "reached in N s" until
+the next reset.
 """
 
 from __future__ import annotations
 
+import math
 import traceback
 from pathlib import Path
+from typing import Any
 
+from hfa.automaton import FLAGS
+from hfa.behaviors.atomic import ATOMIC
 from hfa.errors import Error
+from hfa.library import Library
+from teleop import evaluation, worlds
 from teleop.errors import SessionError
 from teleop.journal import Journal, resume
 from teleop.panel_gui import DEFAULT_FEATURES, DEFAULT_STATES
-from teleop.panel_library import LibraryOps, parse_states
+from teleop.panel_library import AUTOMATON, LibraryOps, add_state, parse_states
 from teleop.session import Session
+
+SPEEDS = (0.25, 4.0)
+"""Slowest and fastest speed the loop runs at (simulated seconds per wall second)."""
+STARTS = ("1", "2", "3")
+NOTES = {"direct": "drive_note", "test": "drive_note", "train": "drive_note", "toggle": "drive_note", "undo": "drive_note",
+         "wrong": "drive_note", "forget": "drive_note", "resume": "drive_note", "fresh": "drive_note",
+         "reset": "sim_note", "pause": "sim_note", "speed": "sim_note", "save": "save_note",
+         "load": "library_note", "delete": "library_note", "download": "library_note", "upload": "library_note",
+         "create": "form_note", "add_state": "form_note", "describe": "form_note"}
+"""Which note, beside which controls, answers each command."""
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}" if n == 1 else f"{n} {word}s"
 
 
 class Commands:
@@ -25,7 +50,8 @@ class Commands:
     Attributes:
         session: The session being taught (None until one is started or resumed).
         paused, speed: Whether the clock runs, and how fast (simulated seconds per wall second).
-        message: What the last command has to tell the page ("" if nothing).
+        start: The start pose R resets to (the last one chosen).
+        ended: How the episode ended (the outcome, "reached in N s" ...), or None while it runs.
         world_changed: Set when a command reset or rebuilt the world; the loop clears it.
     """
 
@@ -33,7 +59,10 @@ class Commands:
         self.controls, self.library, self.world, self.world_spec = controls, library, world, world_spec
         self.journal_path, self.seed = journal, seed
         self.session: Session | None = None
-        self.paused, self.speed, self.blamed, self.message, self.world_changed = False, 1.0, [], "", False
+        self.paused, self.speed, self.start, self.world_changed = False, 1.0, 1, False
+        self.blamed: list = []
+        self.dropped: list = []  # dropped on "Drop", forgotten by the session at the next command unless U brings them back
+        self.ended: str | None = None
         if journal.exists():
             controls.resume.visible = True
             controls.resume_md.content = f"A journal from an earlier run is at `{journal}`. Resume it, or start anew (it is kept)."
@@ -41,15 +70,19 @@ class Commands:
             self._op_fresh()
 
     def do(self, op: str, args: dict) -> None:
-        """Carry out one command; a refusal or a failure becomes :attr:`message`."""
-        self.message = ""
+        """Carry out one command; its answer, a refusal or a failure goes to the note beside its controls."""
+        note = getattr(self.controls, NOTES.get(op, "drive_note"))
+        note.content = ""
         try:
-            getattr(self, f"_op_{op}")(**args)
+            if op != "undo":
+                self._commit_drop()
+            answer = getattr(self, f"_op_{op}")(**args)
+            note.content = answer or ""
         except (Error, ValueError, KeyError, OSError) as exc:
-            self.message = f"**{op} refused:** {exc}"
-        except Exception as exc:  # keep serving; the page shows what went wrong
+            note.content = f"**{op} refused:** {exc}"
+        except Exception as exc:  # keep serving; the page shows what went wrong, the terminal the traceback
             traceback.print_exc()
-            self.message = f"**{op} failed:** {type(exc).__name__}: {exc}"
+            note.content = f"**{op} failed:** {type(exc).__name__}: {exc}"
 
     # -- sessions ------------------------------------------------------------------------------
     def _start(self, session: Session) -> None:
@@ -65,29 +98,55 @@ class Commands:
     def _switch(self, session: Session) -> None:
         if self.session is not None:
             self.session.close()
-        self.session, self.blamed = session, []
-        self.controls.resume.visible = False
+        self.session, self.blamed, self.dropped, self.ended = session, [], [], None
+        self.controls.resume.visible = self.controls.confirm.visible = False
         self.controls.set_states(session.state_names)
         self._show_name()
-        self.controls.blame_md.visible = self.controls.accept_blame.visible = False
+        self._hide_blame()
         self.world_changed = True
 
     def _new_session(self, **kwargs) -> Session:
-        return Session(self.world, library=self.library.path, seed=self.seed, start=1, world_spec=self.world_spec, **kwargs)
+        return Session(self.world, library=self.library.path, seed=self.seed, start=self.start, world_spec=self.world_spec, **kwargs)
 
-    def _op_create(self, *, name: str, states: str, features: list[str]) -> None:
-        self._start(self._new_session(name=name.strip(), states=parse_states(states), features=features))
+    def _op_create(self, *, name: str, states: str, features: list[str], learner: dict | None = None, confirmed: bool = True) -> str:
+        parsed, settings = parse_states(states), _learner(learner or {})
+        if self.session is not None and not confirmed:
+            self.controls.confirm.visible = True
+            return (f"This closes **{self.session.name}** ({_plural(len(self.session.automaton.examples), 'example')}; its journal is "
+                    "kept). Save it first to keep it in the library. Press **Yes** to go on.")
+        self._start(self._new_session(name=name.strip(), states=parsed, features=features, learner=settings))
+        return f"created **{self.session.name}**: {', '.join(parsed)}"
 
-    def _op_load(self, *, name: str, purpose: str) -> None:
-        session = Session.reopen(self.world, library=self.library.path, name=name, seed=self.seed, start=1, world_spec=self.world_spec)
+    def _op_add_state(self, *, text: str, name: str, behaviour: str) -> str:
+        self.controls.states.value, added = add_state(text, name, behaviour)
+        return f"added state **{added}** ({behaviour}); press Create when the states are complete"
+
+    def _op_describe(self, *, behaviour: str) -> str:
+        """What a behaviour offered by the form is: an atomic behaviour's purpose, or a library automaton's states."""
+        if behaviour.startswith(AUTOMATON):
+            name = behaviour[len(AUTOMATON):]
+            entry = Library(self.library.path).entry(name)
+            states = ", ".join(f"{s} ({'automaton ' + r['automaton'] if 'automaton' in r else r['atomic']})"
+                               for s, r in entry["states"].items())
+            feats = ", ".join(f["name"] for f in entry.get("features", []))
+            text = f"**{name}** (library automaton): states {states}; features {feats}; {_plural(len(entry.get('examples', [])), 'example')}"
+        else:
+            doc = (ATOMIC[behaviour].__doc__ or "").strip().splitlines()
+            text = f"**{behaviour}**: {doc[0] if doc else 'an atomic behaviour'}"
+        self.controls.behaviour_md.content = text
+        return ""
+
+    def _op_load(self, *, name: str, purpose: str) -> str:
+        session = Session.reopen(self.world, library=self.library.path, name=name, seed=self.seed, start=self.start, world_spec=self.world_spec)
         self._start(session)
         if purpose == "test":
             session.test()
+        return f"loaded **{name}** to {purpose}"
 
-    def _op_resume(self) -> None:
+    def _op_resume(self) -> str:
         session, report = resume(self.journal_path, world=self.world, library=self.library.path)
         self._switch(session)
-        self.message = str(report)
+        return str(report)
 
     def _op_fresh(self) -> None:
         self._op_create(name="ball_servo", states=DEFAULT_STATES, features=list(DEFAULT_FEATURES))
@@ -100,7 +159,7 @@ class Commands:
 
     def _op_direct(self, *, state: str) -> None:
         self._session().direct(state)
-        self.controls.blame_md.visible = self.controls.accept_blame.visible = False
+        self._hide_blame()
 
     def _op_test(self) -> None:
         self._session().test()
@@ -115,9 +174,12 @@ class Commands:
         else:
             session.test()
 
-    def _op_undo(self) -> None:
+    def _op_undo(self) -> str:
+        if self.dropped:
+            n, self.dropped = len(self.dropped), []
+            return f"brought back the {_plural(n, 'dropped example')}"
         removed = self._session().undo(1)
-        self.message = f"undid the last directive ({len(removed)} examples removed)"
+        return f"undid the last directive ({_plural(len(removed), 'example')} removed)"
 
     def _op_wrong(self) -> None:
         """Pause at the mistake and offer the examples behind it; the next state pressed is the correction."""
@@ -125,51 +187,117 @@ class Commands:
         last = session.snapshot()["last_transition"]
         if last is None:
             raise SessionError("the automaton has made no transition of its own to blame (switch to test first)")
-        self.paused, self.blamed = True, session.blame()
-        lines = [f"- {e.kind} at t = {e.time_s:.1f} s: {e.state} → {e.next_state} with "
-                 + ", ".join(f"{k}={v:.0f}" if isinstance(v, float) else f"{k}={v}" for k, v in e.features.items())
-                 for e in self.blamed[:5]]
+        self.paused, self.blamed = True, session.blame()[:5]
+        episodes = _episodes(session)
+        lines = [f"- {e.kind} in {episodes.get(e.directive, 'an earlier session')}, at t = {e.time_s:.1f} s: {e.state} → "
+                 f"{e.next_state} with " + ", ".join(f"{k}={v:.0f}" if isinstance(v, float) else f"{k}={v}"
+                                                      for k, v in e.features.items() if k not in FLAGS)
+                 for e in self.blamed]
         c = self.controls
         c.blame_md.content = (f"**Wrong: {last['from']} → {last['to']}.** Paused. Press the state it should have gone to "
-                              f"(a correction), then resume. The examples behind the mistake, nearest first:\n\n"
+                              f"(a correction), then resume (P). The examples behind the mistake, nearest first:\n\n"
                               + ("\n".join(lines) if lines else "none (no example of this leaf has that label)"))
         c.blame_md.visible = True
         c.accept_blame.visible = bool(self.blamed)
-        c.accept_blame.label = f"Drop the {min(len(self.blamed), 5)} suggested examples"
+        c.accept_blame.label = "Drop this example" if len(self.blamed) == 1 else f"Drop these {len(self.blamed)} examples"
 
-    def _op_forget(self) -> None:
-        self._session().forget(self.blamed[:5])
-        self.message = f"dropped {min(len(self.blamed), 5)} examples"
-        self.blamed = []
-        self.controls.accept_blame.visible = False
+    def _op_forget(self) -> str:
+        if not self.blamed:
+            raise SessionError("nothing to drop: press That was wrong (W) first")
+        self.dropped, self.blamed = self.blamed, []
+        self._hide_blame()
+        return f"dropped {_plural(len(self.dropped), 'example')} (U brings them back)"
 
-    def _op_reset(self, *, start: int) -> None:
+    def _commit_drop(self) -> None:
+        """What Drop took away is forgotten by the session (and journaled) once another command comes."""
+        if self.dropped:
+            dropped, self.dropped = self.dropped, []
+            self._session().forget(dropped)
+
+    def _hide_blame(self) -> None:
+        self.controls.blame_md.visible = self.controls.accept_blame.visible = False
+
+    def _op_reset(self, *, start: Any = None) -> None:
         session = self._session()
-        session.reset(seed=self.seed + session.episode + 1, start=start)
-        self.world_changed = True
+        if start is not None:
+            if str(start) not in STARTS:
+                raise SessionError(f"start pose must be one of {', '.join(STARTS)}, got {start!r}")
+            self.start = int(start)
+        session.reset(seed=self.seed + session.episode + 1, start=self.start)
+        self.ended, self.paused, self.world_changed = None, False, True
 
     def _op_pause(self) -> None:
         self.paused = not self.paused
 
-    def _op_speed(self, *, factor: float) -> None:
-        self.speed = float(factor)
+    def _op_speed(self, *, factor: Any) -> str:
+        low, high = SPEEDS
+        try:
+            value = float(factor)
+        except (TypeError, ValueError):
+            value = math.nan
+        if not math.isfinite(value):
+            self.controls.speed.value = self.speed
+            raise SessionError(f"speed {factor!r} is not a number; still {self.speed:g}× real time")
+        clamped = min(max(value, low), high)
+        self.speed = clamped
+        if clamped != value:
+            self.controls.speed.value = clamped
+            return f"speed {value:g} is outside {low:g}..{high:g}: running at {clamped:g}× real time"
+        return ""
+
+    def check_end(self) -> None:
+        """After a tick: once the robot has reached the ball or fallen, pause and say so, as an eval trial ends."""
+        if self.ended is None and self.session is not None and evaluation.reach_over(self.world):
+            truth = worlds.outcome(self.world)
+            t = self.world.time_s
+            if evaluation.reach_success(truth):
+                self.ended = f"**reached the ball in {t:.1f} s**: an `hfa eval` success. Paused; reset (R) for the next episode."
+            else:
+                self.ended = f"**fell after {t:.1f} s**: an `hfa eval` failure. Paused; reset (R) for the next episode."
+            self.paused = True
 
     # -- library -------------------------------------------------------------------------------
-    def _op_save(self, *, name: str | None = None) -> None:
+    def _op_save(self, *, name: str | None = None) -> str:
         self._session().save(None if name is None else name.strip())
         self.library.refresh()
         self._show_name()
-        self.message = f"saved {self.session.name!r} to {self.library.path}"
+        return f"saved **{self.session.name}** to `{self.library.path}`"
 
     def _show_name(self) -> None:
         self.controls.save.label = f"Save {self.session.name!r} to the library"
         self.controls.save_name.value = self.session.name
 
-    def _op_delete(self, *, name: str) -> None:
+    def _op_delete(self, *, name: str) -> str:
         self.library.delete(name)
+        return f"deleted **{name}**"
 
     def _op_download(self, *, client) -> None:
         self.library.download(client)
 
     def _op_upload(self, *, filename: str, content: bytes) -> None:
         self.library.upload(filename, content)
+
+
+def _learner(form: dict) -> dict:
+    """The form's learner settings as :class:`hfa.learners.TransitionLearner` takes them, or a refusal naming the field."""
+    out = dict(form)
+    leaf = out.get("min_samples_leaf", 1)
+    if not isinstance(leaf, (int, float)) or isinstance(leaf, bool) or not math.isfinite(leaf) or leaf != int(leaf) or leaf < 1:
+        raise SessionError(f"examples per leaf: must be a whole number from 1, got {leaf!r}")
+    out["min_samples_leaf"] = int(leaf)
+    alpha = out.get("ccp_alpha", 0.0)
+    if not isinstance(alpha, (int, float)) or isinstance(alpha, bool) or not math.isfinite(alpha) or alpha < 0:
+        raise SessionError(f"cost-complexity α: must be a number from 0, got {alpha!r}")
+    out["ccp_alpha"] = float(alpha)
+    return out
+
+
+def _episodes(session: Session) -> dict[int, str]:
+    """Directive serial -> "episode N", from the session's records (examples it was started with have none)."""
+    out, episode = {}, 0
+    for record in session.records[1:]:
+        if record["op"] == "reset":
+            episode += 1
+        for e in record.get("examples", []) if record["op"] == "direct" else []:
+            out[e["directive"]] = f"episode {episode}"
+    return out

@@ -13,6 +13,8 @@ from collections import Counter
 from html import escape
 from typing import Iterable, Mapping
 
+from hfa.learners.transition import SHARED
+
 WIDTH, HEIGHT, RADIUS_PX = 300, 230, 26
 ACTIVE, IDLE, EDGE = "#f59f00", "#e7f5ff", "#495057"
 
@@ -74,3 +76,43 @@ def diagram_svg(states: tuple[str, ...], current: str, examples: Iterable, distr
         y += 16
     parts.append("</svg>")
     return "".join(parts)
+
+
+def tree_markdown(automaton, state: str) -> str:
+    """The learned tree of ``state`` as rules: feature thresholds, leaf probabilities, and the examples in each leaf."""
+    if not automaton.fitted:
+        return f"**{escape(state)}**: no tree yet. Switch to test (T) to fit the classifiers from the examples."
+    learner = automaton.learner
+    key = SHARED if learner.stateless else state
+    tree = learner.trees_.get(key)
+    if tree is None:
+        return f"**{escape(state)}**: no examples start here, so the automaton stays in it."
+    encoder, columns = learner.encoder_, learner.encoder_.column_names
+    examples = [e for e in automaton.examples if learner.stateless or e.state == state]
+    per_leaf: dict[int, list] = {}
+    for e in examples:
+        per_leaf.setdefault(tree.leaf(encoder.encode(e.features)), []).append(e)
+    lines = [f"**Tree of {escape(state)}**" + (" (stateless: one tree for every state)" if learner.stateless else "")
+             + f": {len(examples)} examples"]
+
+    def walk(node: int, depth: int) -> None:
+        pad = "&nbsp;" * (4 * depth)
+        if tree.left_[node] == -1:
+            probs = ", ".join(f"{escape(c)} {p:.2f}" for c, p in sorted(zip(tree.classes_, tree.proba_[node]), key=lambda cp: -cp[1]) if p > 0)
+            held = per_leaf.get(node, [])
+            times = ", ".join(f"t={e.time_s:.1f}" for e in held[:4]) + (" …" if len(held) > 4 else "")
+            lines.append(f"{pad}→ **{probs}** ({len(held)} examples{': ' + times if held else ''})")
+            return
+        column, threshold = columns[tree.feature_[node]], tree.threshold_[node]
+        if "==" in column:  # a one-hot column of a categorical feature: split 0 (not that value) from 1
+            feature, value = (escape(part) for part in column.split("==", 1))
+            low, high = f"{feature} is not {value}", f"{feature} is {value}"
+        else:
+            low, high = f"{escape(column)} ≤ {threshold:.3g}", f"{escape(column)} > {threshold:.3g}"
+        lines.append(f"{pad}if {low}:")
+        walk(tree.left_[node], depth + 1)
+        lines.append(f"{pad}if {high}:")
+        walk(tree.right_[node], depth + 1)
+
+    walk(0, 0)
+    return "\n\n".join(lines)

@@ -22,9 +22,9 @@ AUTOMATON = "automaton:"
 
 
 def parse_states(text: str) -> dict[str, dict[str, str]]:
-    """``"left=turn_left, sub=automaton:ball_servo"`` as a session's states."""
+    """``"left=turn_left, sub=automaton:ball_servo"`` (commas or new lines between states) as a session's states."""
     states: dict[str, dict[str, str]] = {}
-    for part in (p.strip() for p in text.split(",")):
+    for part in (p.strip() for p in text.replace("\n", ",").split(",")):
         if not part:
             continue
         name, sep, ref = (s.strip() for s in part.partition("="))
@@ -34,6 +34,23 @@ def parse_states(text: str) -> dict[str, dict[str, str]]:
             raise SessionError(f"states: {name!r} is named twice")
         states[name] = {"automaton": ref[len(AUTOMATON):]} if ref.startswith(AUTOMATON) else {"atomic": ref}
     return states
+
+
+def add_state(text: str, name: str, behaviour: str) -> tuple[str, str]:
+    """``text`` with one more state running ``behaviour``, and that state's name.
+
+    An empty ``name`` becomes the behaviour's own (a library automaton's name), numbered on if taken.
+    """
+    states = parse_states(text)
+    base = name.strip() or (behaviour[len(AUTOMATON):] if behaviour.startswith(AUTOMATON) else behaviour)
+    added, n = base, 2
+    while not name.strip() and added in states:
+        added, n = f"{base}{n}", n + 1
+    if added in states:
+        raise SessionError(f"states: {added!r} is named twice")
+    line = f"{added}={behaviour}"
+    parse_states(line)
+    return (f"{text.rstrip().rstrip(',')},\n{line}" if states else line), added
 
 
 class LibraryOps:

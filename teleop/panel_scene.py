@@ -16,6 +16,8 @@ import numpy as np
 from humanoid.quat import from_pybullet
 
 ROBOT_RGB = (170, 170, 185)
+TOY_ROBOT_RGB = (40, 90, 230)
+"""The toy robot is blue: it stands out from the field, the pillar and the ball."""
 GROUND_RGB = (46, 128, 46)
 BALL_RGB = (255, 115, 0)
 PILLAR_RGB = (56, 158, 66)
@@ -36,7 +38,7 @@ class PybulletScene:
 
     def rebuild(self) -> None:
         """Draw the bodies anew (a reset rebuilds the simulation)."""
-        import pybullet as p
+        from humanoid._pybullet import pybullet as p
 
         if self._root is not None:
             self._root.remove()
@@ -78,7 +80,7 @@ class PybulletScene:
 
     def update(self) -> None:
         """Move every moving link to its simulated pose, in one batch."""
-        import pybullet as p
+        from humanoid._pybullet import pybullet as p
 
         with self.server.atomic():
             for body, link, frame in self._moving:
@@ -102,7 +104,7 @@ class ToyScene:
                            position=(0, 0, height / 2))
         scene.add_icosphere(f"{root}/ball", radius=world.ball_radius_m, color=BALL_RGB, position=(0, 0, height))
         self.robot = scene.add_frame(f"{root}/robot", show_axes=False)
-        scene.add_box(f"{root}/robot/body", color=ROBOT_RGB, dimensions=(0.08, 0.12, 0.4), position=(0, 0, 0.2))
+        scene.add_box(f"{root}/robot/body", color=TOY_ROBOT_RGB, dimensions=(0.08, 0.12, 0.4), position=(0, 0, 0.2))
         scene.add_box(f"{root}/robot/nose", color=(40, 40, 40), dimensions=(0.04, 0.04, 0.04), position=(0.06, 0, 0.36))
         self.update()
 
@@ -124,10 +126,14 @@ def make_scene(server, world):
 
 
 class FollowCamera:
-    """Keeps every tab's camera at its offset from the robot as the robot moves; tabs may still orbit.
+    """Keeps every tab's camera looking at the robot as it moves; tabs may still orbit and zoom.
 
-    A tab's camera is moved only after the tab has reported its own camera once, or the browser's
-    first report would undo the move.
+    Each update puts the camera's look-at point on the robot and keeps the tab's own viewing
+    offset (its camera position minus its look-at point), so an orbit or a zoom stays, and a
+    camera report that arrives late from the browser cannot drag the view back to where the
+    robot was. A tab's camera is moved only after the tab has reported its own camera once, or
+    the browser's first report would undo the move. After :meth:`reset` (a new episode) the
+    camera goes behind the robot again.
     """
 
     def __init__(self, *, distance_m: float = 1.2, height_m: float = 0.7) -> None:
@@ -151,10 +157,11 @@ class FollowCamera:
                 continue
             last = self._targets.get(client_id)
             if last is None:
-                back = np.array([-self.distance_m * math.cos(yaw), -self.distance_m * math.sin(yaw), self.height_m])
-                client.camera.position, client.camera.look_at = target + back, target
-            elif not np.allclose(last, target):
-                moved = target - last
-                position, look_at = client.camera.position + moved, client.camera.look_at + moved
-                client.camera.position, client.camera.look_at = position, look_at
+                offset = np.array([-self.distance_m * math.cos(yaw), -self.distance_m * math.sin(yaw), self.height_m])
+            elif np.allclose(last, target):
+                continue
+            else:
+                offset = np.asarray(client.camera.position) - np.asarray(client.camera.look_at)
+            with client.atomic():
+                client.camera.look_at, client.camera.position = target, target + offset
             self._targets[client_id] = target

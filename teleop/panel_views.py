@@ -32,29 +32,47 @@ def draw_box(image: np.ndarray, box_px, *, scale: float, rgb=BOX_RGB, width_px: 
 
 
 class CameraViews:
-    """Two image elements, one per camera, refreshed from a pybullet world with a stereo head."""
+    """Two images, one per camera, each with its caption below it, refreshed from a pybullet world with a stereo head.
 
-    def __init__(self, gui, world, *, width_px: int = 160) -> None:
+    The caption and the box come from the same report of the detector: a camera's caption says
+    "ball boxed" exactly when its image has the box drawn.
+    """
+
+    def __init__(self, server, world, *, width_px: int = 160) -> None:
         from humanoid.camera import NATIVE_WIDTH_PX, Window
 
-        self.world, self.window, self.scale = world, Window.full(width_px), width_px / NATIVE_WIDTH_PX
+        gui = server.gui
+        self.server, self.world, self.window, self.scale = gui, world, Window.full(width_px), width_px / NATIVE_WIDTH_PX
         blank = np.zeros((self.window.height_px, self.window.width_px, 3), np.uint8)
-        self.images = {name: gui.add_image(blank, label=f"{name} camera ({role})") for name, role in CAMERAS}
+        self.images, self.captions = {}, {}
+        for name, role in CAMERAS:
+            self.images[name] = gui.add_image(blank, label=None)
+            self.captions[name] = gui.add_markdown(caption(name, role, None))
 
     def update(self) -> None:
         from humanoid.camera import render
 
         poses = self.world.robot.camera_poses()
         sighting = self.world.sighting
+        frames = {}
         for name, role in CAMERAS:
             rgb = render(self.world.client_id, poses[name], self.window)
-            if sighting.blob is not None and sighting.camera == role:
-                b = sighting.blob
-                rgb = draw_box(rgb, (b.u0, b.v0, b.u1, b.v1), scale=self.scale)
-            handle = self.images[name]
-            handle.image = rgb
-            seen = "sees the ball" if sighting.camera == role else "no ball"
-            handle.label = f"{name} camera ({role}{', used' if sighting.camera == role else ''}): {seen}"
+            blob = sighting.blob if sighting.camera == role else None
+            if blob is not None:
+                rgb = draw_box(rgb, (blob.u0, blob.v0, blob.u1, blob.v1), scale=self.scale)
+            frames[name] = (rgb, caption(name, role, blob))
+        with self.server.atomic():
+            for name, (rgb, text) in frames.items():
+                self.images[name].image = rgb
+                if self.captions[name].content != text:
+                    self.captions[name].content = text
+
+
+def caption(name: str, role: str, blob) -> str:
+    """What a camera's image shows: the ball boxed (and where), or no ball."""
+    if blob is None:
+        return f"↑ {name} camera ({role}): no ball detected"
+    return f"↑ {name} camera ({role}): **ball boxed** at x = {blob.x_px:.0f} px (the features come from this camera)"
 
 
 def has_cameras(world) -> bool:

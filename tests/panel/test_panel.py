@@ -38,28 +38,26 @@ def _free_port() -> int:
 class PanelProcess:
     """``python -m teleop.panel`` in a subprocess, serving on a free loopback port."""
 
-    def __init__(self, tmp: Path, *, world: str) -> None:
+    def __init__(self, tmp: Path, *, world: str, extra: tuple[str, ...] = ()) -> None:
         self.port = _free_port()
         self.library, self.journal = tmp / "library.json", tmp / "journal.jsonl"
         self.log = open(tmp / f"panel-{self.port}.log", "w")
         env = {**os.environ, "PYTHONPATH": str(ROOT)}
         cmd = [sys.executable, "-m", "teleop.panel", "--world", world, "--port", str(self.port),
-               "--library", str(self.library), "--journal", str(self.journal)]
+               "--library", str(self.library), "--journal", str(self.journal), *extra]
         self.proc = subprocess.Popen(cmd, cwd=tmp, env=env, stdout=self.log, stderr=subprocess.STDOUT)
         deadline = time.monotonic() + 60
-        while time.monotonic() < deadline:
+        while time.monotonic() < deadline:  # the panel prints the address to open once it serves
             if self.proc.poll() is not None:
                 raise RuntimeError(f"the panel exited with {self.proc.returncode}: {Path(self.log.name).read_text()}")
-            try:  # an HTTP request, as a bare connection makes viser log a failed handshake
-                urllib.request.urlopen(self.url, timeout=1).close()
+            printed = re.search(r"hfa panel: open (\S+)", Path(self.log.name).read_text())
+            if printed:
+                self.url = printed.group(1)
+                assert self.url.startswith(f"http://127.0.0.1:{self.port}/?token=")
+                urllib.request.urlopen(self.url, timeout=10).close()
                 return
-            except OSError:
-                time.sleep(0.2)
+            time.sleep(0.2)
         raise RuntimeError("the panel did not start listening within 60 s")
-
-    @property
-    def url(self) -> str:
-        return f"http://127.0.0.1:{self.port}"
 
     def stop(self, sig: int = signal.SIGTERM) -> None:
         if self.proc.poll() is None:
@@ -105,9 +103,16 @@ def _wait_active(page, state: str, mode: str) -> None:
     page.locator(f'svg[data-active="{state}"][data-mode="{mode}"]').wait_for()
 
 
-def test_train_test_save_and_refuse_a_bad_library(browser, toy_panel, tmp_path):
-    page = _open(browser, toy_panel)
-    # Start pose 1: the ball is 20 degrees left, at x ~ 203 px. Turn left until it is right of centre.
+def _tab(page, name: str) -> None:
+    page.get_by_role("tab", name=name).click()
+
+
+def _status(page) -> str:
+    return page.get_by_text(re.compile(r"session clock")).first.locator("xpath=ancestor::div[1]").inner_text()
+
+
+def _train_to_the_ball(page) -> None:
+    """Start pose 1 of the toy world: the ball is 20 degrees left (x ~ 203 px); turn left until it is right of centre, walk."""
     _press(page, "left (1)")
     _wait_active(page, "left", "training")
     deadline = time.monotonic() + 60
@@ -115,32 +120,31 @@ def test_train_test_save_and_refuse_a_bad_library(browser, toy_panel, tmp_path):
         time.sleep(0.05)
     _press(page, "forwardR (4)")
     _wait_active(page, "forwardR", "training")
+
+
+def test_train_test_save_and_refuse_a_bad_library(browser, toy_panel, tmp_path):
+    page = _open(browser, toy_panel)
+    _train_to_the_ball(page)
     page.get_by_text(re.compile(r"4 examples")).first.wait_for()
 
-    # A second tab sees the same session.
-    other = _open(browser, toy_panel)
+    other = _open(browser, toy_panel)  # a second tab sees the same session
     _wait_active(other, "forwardR", "training")
     other.close()
 
-    # Test from start pose 1: the automaton leaves start for left, then walks once the ball is right of centre.
-    page.keyboard.press("R")  # the hotkeys of "Reset to start pose" and of the train/test switch
+    page.keyboard.press("R")  # the hotkeys of "Reset" and of the train/test switch
     _wait_active(page, "start", "training")
     page.keyboard.press("T")
     _wait_active(page, "forwardR", "testing")
     page.get_by_text("latest states: start → left → forwardR").wait_for()
 
-    page.get_by_role("tab", name="Library").click()
+    _tab(page, "Library")
     page.get_by_role("button", name="Save 'ball_servo' to the library").click()
-    page.get_by_text(re.compile("saved 'ball_servo'")).wait_for()
+    page.get_by_text(re.compile("saved ball_servo")).wait_for()
     entry = json.loads(toy_panel.library.read_text())["automata"]["ball_servo"]
-    assert len(entry["examples"]) == 4
-    assert set(entry["states"]) == {"left", "forwardR"}
-    assert entry["trees"] is not None
-    # viser's label does not point at its input (the ids differ), so find the input beside it
-    page.locator("xpath=//label[text()='Save as (name)']/ancestor::div[contains(@class, 'mantine-Flex-root')][1]//input").fill(
-        "ball_servo_v2")
+    assert len(entry["examples"]) == 4 and set(entry["states"]) == {"left", "forwardR"} and entry["trees"] is not None
+    page.get_by_role("textbox", name="Save as (name)").fill("ball_servo_v2")
     page.get_by_role("button", name="Save under this name").click()
-    page.get_by_text(re.compile("saved 'ball_servo_v2'")).wait_for()
+    page.get_by_text(re.compile("saved ball_servo_v2")).wait_for()
     page.get_by_role("button", name="Save 'ball_servo_v2' to the library").wait_for()
     assert list(json.loads(toy_panel.library.read_text())["automata"]) == ["ball_servo", "ball_servo_v2"]
 
@@ -154,14 +158,15 @@ def test_train_test_save_and_refuse_a_bad_library(browser, toy_panel, tmp_path):
     page.close()
 
 
-def test_killed_server_resumes_from_its_journal(browser, toy_panel, tmp_path):
+def test_killed_server_resumes_from_its_journal_and_the_page_says_it_stopped(browser, toy_panel, tmp_path):
     page = _open(browser, toy_panel)
     _press(page, "forwardL (3)")
     _wait_active(page, "forwardL", "training")
     _press(page, "left (1)")
     page.get_by_text(re.compile(r"4 examples")).first.wait_for()
-    page.close()
     toy_panel.stop(signal.SIGKILL)
+    page.get_by_role("alert").filter(has_text="The panel server has stopped").wait_for()
+    page.close()
 
     again = PanelProcess(tmp_path, world="toy")
     try:
@@ -177,23 +182,226 @@ def test_killed_server_resumes_from_its_journal(browser, toy_panel, tmp_path):
         again.stop()
 
 
-def test_humanoid_panel_shows_both_cameras(browser, tmp_path):
+def test_problem1_no_value_typed_in_a_numeric_field_ends_the_server(browser, toy_panel):
+    page = _open(browser, toy_panel)
+    speed = page.get_by_role("textbox", name="Speed (× real time)")
+    for typed, answer in [("0", "outside 0.25..4: running at 0.25×"), ("-3", "outside 0.25..4: running at 0.25×"),
+                          ("1e308", "outside 0.25..4: running at 4×"), ("abc", None), ("", None)]:
+        speed.fill("")
+        speed.press_sequentially(typed)
+        speed.press("Enter")
+        if answer:
+            page.get_by_text(answer).wait_for()
+        assert toy_panel.proc.poll() is None, f"the server ended after {typed!r} in Speed"
+    speed.fill("")
+    speed.press_sequentially("0.5")  # passes through 0, which ended the server
+    speed.press("Enter")
+    page.get_by_text(re.compile(r"0\.5× real time")).wait_for()
+
+    _tab(page, "New automaton")
+    for label in ("Pruning: examples per leaf at least", "Pruning: cost-complexity α"):
+        box = page.get_by_role("textbox", name=label)
+        for typed in ("0", "-1", "1e308", "abc", ""):
+            box.fill(typed)
+            box.press("Enter")
+            page.get_by_role("button", name="Create", exact=True).click()
+            page.get_by_role("button", name="Yes: close this session and create").click()
+            page.get_by_text(re.compile(r"create (refused|failed)|created ball_servo")).first.wait_for()
+            assert toy_panel.proc.poll() is None, f"the server ended after {typed!r} in {label}"
+        box.fill("1" if "leaf" in label else "0")
+        box.press("Enter")
+    _press(page, "left (1)")  # the loop still drives the robot
+    _wait_active(page, "left", "training")
+    page.close()
+
+
+def test_problem2_an_episode_that_reaches_the_ball_pauses_and_agrees_with_hfa_eval(browser, toy_panel):
+    from teleop.evaluation import evaluate
+
+    page = _open(browser, toy_panel)
+    page.get_by_role("textbox", name="Speed (× real time)").fill("4")
+    page.get_by_role("textbox", name="Speed (× real time)").press("Enter")
+    _train_to_the_ball(page)
+    reached = page.get_by_text(re.compile(r"reached the ball in [\d.]+ s"))
+    reached.wait_for()
+    first = _status(page)
+    time.sleep(1.5)
+    assert "paused" in _status(page) and _status(page) == first, "the clock ran on after the ball was reached"
+    _tab(page, "Library")
+    page.get_by_role("button", name="Save 'ball_servo' to the library").click()
+    page.get_by_text(re.compile("saved ball_servo")).wait_for()
+    page.get_by_role("button", name="1", exact=True).click()  # reset to pose 1: episode 1, seed 1
+    page.keyboard.press("T")
+    reached.wait_for()
+    shown_s = float(re.search(r"reached the ball in ([\d.]+) s", _status(page)).group(1))
+    figures = evaluate(str(toy_panel.library), "ball_servo", world={"kind": "toy", "params": {}}, starts=[1], trials=1, seed=1,
+                       time_limit_s=120, n_jobs=1, progress=False)
+    trial = figures["trials"][0]
+    assert trial["success"] and abs(trial["time_s"] - shown_s) < 0.051, (trial, shown_s)
+    page.close()
+
+
+def test_problem3_hotkeys_work_whatever_has_the_focus_but_a_text_field(browser, toy_panel):
+    page = _open(browser, toy_panel)
+    page.get_by_role("button", name="2", exact=True).click()  # the start pose: a button, then R resets to it
+    page.get_by_text(re.compile(r"episode 1 ")).wait_for()
+    page.keyboard.press("R")
+    page.get_by_text(re.compile(r"episode 2 ")).wait_for()
+    _tab(page, "New automaton")
+    page.get_by_role("combobox", name="Decision").click()
+    page.get_by_role("option", name="sample").click()
+    page.keyboard.press("T")  # the dropdown has the focus
+    _wait_active(page, "start", "testing")
+    page.get_by_role("slider", name="Speed (× real time)").focus()
+    page.keyboard.press("P")
+    page.get_by_text(re.compile(r"episode 2 · paused")).wait_for()
+    name = page.get_by_role("textbox", name="Name")
+    name.fill("")
+    name.press_sequentially("Twp")  # typing in a text field: no hotkey fires
+    assert name.input_value() == "Twp"
+    time.sleep(0.5)
+    assert page.locator('svg[data-mode="testing"]').count() == 1 and "paused" in _status(page)
+    page.close()
+
+
+def _blue_pixels_in_view(page) -> int:
+    """Pixels of the toy robot's blue in the 3D view (the canvas, which no panel covers)."""
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    box = page.locator("canvas").first.bounding_box()
+    shot = np.asarray(Image.open(io.BytesIO(page.screenshot(clip=box))).convert("RGB")).astype(int)
+    r, g, b = shot[..., 0], shot[..., 1], shot[..., 2]
+    return int(((b > 120) & (b > r + 60) & (b > g + 40)).sum())
+
+
+def test_problem4_the_follow_camera_keeps_the_robot_in_view_after_a_reset(browser, toy_panel):
+    page = _open(browser, toy_panel)
+    page.set_viewport_size({"width": 1400, "height": 1000})
+    for pose in ("2", "3", "1", "2"):
+        page.get_by_role("button", name=pose, exact=True).click()
+        page.keyboard.press("P")
+        page.get_by_text(re.compile(r"· paused")).wait_for()
+        time.sleep(1.5)  # the camera move and the browser's report of it
+        assert _blue_pixels_in_view(page) > 200, f"the robot is not in view after a reset to pose {pose}"
+    page.close()
+
+
+def test_problem5_answers_beside_the_control_mode_highlighted_layout_still(browser, toy_panel):
+    page = _open(browser, toy_panel)
+    button = page.get_by_role("button", name="left (1)")
+    before = button.bounding_box()
+    for label in ("left (1)", "forwardL (3)", "right (2)", "forwardR (4)", "left (1)", "forwardL (3)"):
+        _press(page, label)
+        page.locator(f'svg[data-active="{label.split()[0]}"]').wait_for()
+    page.keyboard.press("T")
+    page.get_by_role("button", name="Test ✓").wait_for()
+    page.get_by_role("button", name="Train", exact=True).wait_for()
+    page.keyboard.press("T")
+    page.get_by_role("button", name="Train ✓").wait_for()
+    assert button.bounding_box()["y"] == before["y"], "the Drive buttons moved while the status line grew"
+    page.keyboard.press("U")
+    note = page.get_by_text(re.compile(r"undid the last directive \(2 examples removed\)"))
+    undo = page.get_by_role("button", name="Undo last directive (U)").bounding_box()
+    assert 0 <= note.bounding_box()["y"] - undo["y"] < 120
+    _tab(page, "Library")
+    page.get_by_role("button", name="Save 'ball_servo' to the library").click()
+    saved = page.get_by_text(re.compile("saved ball_servo"))
+    save = page.get_by_role("button", name="Save under this name").bounding_box()
+    box = saved.bounding_box()
+    assert 0 <= box["y"] - save["y"] < 120 and abs(box["x"] - save["x"]) < 60, "the Save answer is not beside Save"
+    page.close()
+
+
+def test_problem6_undo_after_drop_brings_the_dropped_examples_back(browser, toy_panel):
+    page = _open(browser, toy_panel)
+    _train_to_the_ball(page)
+    page.keyboard.press("R")
+    page.get_by_text(re.compile(r"episode 1 ")).wait_for()
+    page.keyboard.press("T")
+    page.get_by_text("latest states: start → left").wait_for()
+    page.keyboard.press("W")
+    blame = page.get_by_text(re.compile(r"Wrong: start → left"))
+    blame.wait_for()
+    text = blame.locator("xpath=ancestor::div[1]").inner_text()
+    assert "in episode 0, at t = " in text and "done=" not in text and "failed=" not in text, text
+    drop = page.get_by_role("button", name=re.compile(r"^Drop (this example|these \d+ examples)$"))
+    n = 1 if drop.inner_text() == "Drop this example" else int(re.search(r"\d+", drop.inner_text()).group())
+    drop.click()
+    page.get_by_text(f"dropped {n} example" + ("" if n == 1 else "s") + " (U brings them back)").wait_for()
+    assert not blame.is_visible()
+    page.keyboard.press("U")
+    page.get_by_text(f"brought back the {n} dropped example" + ("" if n == 1 else "s")).wait_for()
+    assert page.locator('svg[data-mode="testing"]').count() == 1
+    page.get_by_text(re.compile(r"· 4 examples · ")).wait_for()
+    page.close()
+
+
+def test_problem7_and_the_hierarchy_built_by_clicks(browser, toy_panel):
+    page = _open(browser, toy_panel)
+    _train_to_the_ball(page)
+    _tab(page, "Library")
+    page.get_by_role("button", name="Save 'ball_servo' to the library").click()
+    page.get_by_text(re.compile("saved ball_servo")).wait_for()
+    _tab(page, "New automaton")
+    states = page.get_by_role("textbox", name=re.compile(r"^States"))
+    assert states.evaluate("e => e.tagName") == "TEXTAREA" and "forwardR=walk_forward" in states.input_value()
+    assert states.evaluate("e => e.scrollHeight <= e.clientHeight + 2"), "the states field cuts its default off"
+    page.get_by_role("textbox", name="Name").fill("approach")
+    states.fill("")
+    page.get_by_role("combobox", name="Behaviour").click()
+    page.get_by_role("option", name="automaton:ball_servo").click()
+    page.get_by_text(re.compile(r"ball_servo \(library automaton\): states left \(turn_left\)")).wait_for()
+    page.get_by_role("button", name="Add this state").click()
+    page.get_by_text("added state ball_servo (automaton:ball_servo)").first.wait_for()
+    page.get_by_role("combobox", name="Behaviour").click()
+    page.get_by_role("option", name="stop", exact=True).click()
+    page.get_by_role("button", name="Add this state").click()
+    page.get_by_text("added state stop (stop)").wait_for()
+    assert states.input_value() == "ball_servo=automaton:ball_servo,\nstop=stop"
+    page.get_by_role("button", name="Create", exact=True).click()
+    page.get_by_text(re.compile(r"This closes ball_servo \(4 examples")).wait_for()
+    assert page.locator('svg[data-active]').get_attribute("data-active") == "forwardR"  # not replaced yet
+    page.get_by_role("button", name="Yes: close this session and create").click()
+    page.get_by_text("created approach: ball_servo, stop").wait_for()
+    _press(page, "ball_servo (1)")
+    _wait_active(page, "ball_servo", "training")
+    time.sleep(1)
+    _press(page, "stop (2)")
+    _wait_active(page, "stop", "training")
+    _tab(page, "Library")
+    page.get_by_role("button", name="Save 'approach' to the library").click()
+    page.get_by_text(re.compile("saved approach")).wait_for()
+    entry = json.loads(toy_panel.library.read_text())["automata"]["approach"]
+    assert entry["states"] == {"ball_servo": {"automaton": "ball_servo"}, "stop": {"atomic": "stop"}}
+    assert len(entry["examples"]) == 4
+    page.close()
+
+
+def _magenta_pixels(page, image) -> int:
+    return image.evaluate("""img => { const c = document.createElement('canvas'); c.width = img.naturalWidth; c.height = img.naturalHeight;
+        const g = c.getContext('2d'); g.drawImage(img, 0, 0); const d = g.getImageData(0, 0, c.width, c.height).data; let n = 0;
+        for (let i = 0; i < d.length; i += 4) if (d[i] > 200 && d[i + 1] < 60 && d[i + 2] > 200) n++; return n; }""")
+
+
+def test_problem8_each_camera_caption_says_what_its_image_shows(browser, tmp_path):
     panel = PanelProcess(tmp_path, world="humanoid")
     try:
         page = _open(browser, panel)
         page.set_viewport_size({"width": 1400, "height": 1000})
-        page.get_by_text(re.compile(r"right camera \(slave\)")).wait_for()
-        page.get_by_text(re.compile(r"left camera \(master, used\): sees the ball")).wait_for()
-        page.keyboard.press("P")  # pause, so that the picture shows the ball in view, boxed
-        page.get_by_text(re.compile(r"examples · paused")).wait_for()
-        page.keyboard.press("3")  # the hotkey of forwardL, the third state: directed while paused
-        page.get_by_text("latest states: start → forwardL").wait_for()
-        page.get_by_text(re.compile(r"left camera \(master, used\): sees the ball")).wait_for()
-        for close in page.locator(".mantine-Notification-closeButton").all():
-            close.click()  # the browser's "software WebGL" notice is not part of the panel
-        out = ROOT / "docs" / "img" / "panel.png"
-        out.parent.mkdir(parents=True, exist_ok=True)
-        page.screenshot(path=str(out))
+        page.get_by_text(re.compile(r"left camera \(master\): ball boxed")).wait_for()
+        page.keyboard.press("P")
+        page.get_by_text(re.compile(r"· paused")).wait_for()
+        time.sleep(1.0)
+        images = page.locator("img").filter(has_not=page.locator("svg"))
+        for name in ("left", "right"):
+            caption = page.get_by_text(re.compile(rf"↑ {name} camera"))
+            image = caption.locator("xpath=preceding::img[1]")
+            boxed = "ball boxed" in caption.inner_text()
+            assert (_magenta_pixels(page, image) > 20) == boxed, f"the {name} caption says {caption.inner_text()!r}"
+        assert images.count() >= 2
         page.close()
     finally:
         panel.stop()
