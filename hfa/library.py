@@ -46,7 +46,8 @@ def parse(text: str, source: str = "<library>") -> dict[str, dict]:
         raise LibraryError(f"{source}: the top level must be an object")
     version = doc.get("format_version")
     if type(version) is not int or version != FORMAT_VERSION:
-        raise LibraryError(f"{source}: format_version: this toolkit reads version {FORMAT_VERSION}, the file says {version!r}")
+        says = "has no format_version" if "format_version" not in doc else f"says {version!r}"
+        raise LibraryError(f"{source}: format_version: this toolkit reads version {FORMAT_VERSION}, the file {says}")
     unknown = set(doc) - {"format_version", "automata"}
     if unknown:
         raise LibraryError(f"{source}: unknown top-level keys {sorted(unknown)}")

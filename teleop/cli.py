@@ -105,6 +105,8 @@ def _eval(args: argparse.Namespace) -> tuple[int, list[str]]:
     lines: list[str] = []
     spec = demonstration.load(args.demo)["world"] if args.demo else {"kind": args.world, "params": {}}
     spec = {"kind": spec["kind"], "params": {**spec["params"], **_params(args.param)}}
+    if not Path(args.library).is_file():
+        raise CommandError(f"{args.library}: no such library file")
     band = tuple(float(v) for v in args.stop_band.split(","))
     if len(band) != 2:
         raise CommandError(f"--stop-band: expected MIN,MAX in metres, got {args.stop_band!r}")

@@ -91,8 +91,8 @@ def _check(doc: Any) -> dict[str, Any]:
     if not isinstance(doc, dict):
         raise ValueError("the top level must be an object")
     if doc.get("format") != FORMAT or doc.get("format_version") != FORMAT_VERSION:
-        raise ValueError(f"format/format_version: this toolkit reads {FORMAT!r} version {FORMAT_VERSION}, "
-                         f"the file says {doc.get('format')!r} version {doc.get('format_version')!r}")
+        says = ", ".join(f"{key} {doc[key]!r}" if key in doc else f"no {key}" for key in ("format", "format_version"))
+        raise ValueError(f"format/format_version: this toolkit reads {FORMAT!r} version {FORMAT_VERSION}, the file has {says}")
     unknown = set(doc) - {"format", "format_version", "world", "note", "phases"}
     if unknown:
         raise ValueError(f"unknown top-level fields {sorted(unknown)}")

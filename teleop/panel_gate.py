@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Callable
 from urllib.parse import parse_qsl, urlencode, urlsplit
 
-from websockets.datastructures import Headers
+from websockets.datastructures import Headers, MultipleValuesError
 from websockets.http11 import Response
 
 from teleop.errors import Error
@@ -102,12 +102,16 @@ class Guard:
     def process_request(self, inner, connection, request):
         """``process_request`` in front of viser's: refuse, redirect, answer our paths, or pass on."""
         path, headers = request.path, request.headers
-        reason = self.refusal(path, headers)
+        try:
+            reason = self.refusal(path, headers)
+        except MultipleValuesError as exc:
+            reason = f"the {exc} header is repeated"
         if reason is not None:
             return _response(http.HTTPStatus.FORBIDDEN, (reason + "\n").encode(), "text/plain; charset=utf-8")
         parts = urlsplit(path)
         query = parse_qsl(parts.query)
-        if any(k == "token" for k, _ in query):  # keep the token out of the address bar and the history
+        page = parts.path in ("/", "/index.html") and headers.get("Upgrade", "").lower() != "websocket"
+        if page and any(k == "token" for k, _ in query):  # keep the token out of the address bar and the history
             rest = urlencode([(k, v) for k, v in query if k != "token"])
             return _response(http.HTTPStatus.FOUND, b"", "text/plain", Location=parts.path + (f"?{rest}" if rest else ""),
                              **{"Set-Cookie": f"{self.cookie}={self.token}; Path=/; HttpOnly; SameSite=Strict"})
@@ -115,7 +119,7 @@ class Guard:
             return _response(http.HTTPStatus.OK, json.dumps(self.alive()).encode(), "application/json")
         if parts.path == SCRIPT_PATH:
             return _response(http.HTTPStatus.OK, PAGE_SCRIPT.encode(), "application/javascript")
-        if parts.path in ("/", "/index.html") and headers.get("Upgrade", "").lower() != "websocket":
+        if page:
             return self._index(inner, connection, request)
         return inner(connection, request)
 

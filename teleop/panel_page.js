@@ -39,6 +39,7 @@
   const TEXT_TYPES = new Set(["text", "number", "search", "email", "password", "url", "tel", ""]);
   function typing(el) {
     if (el.isContentEditable || el.tagName === "TEXTAREA") return true;
+    if (el.getAttribute("role") === "combobox") return false;  // a dropdown (viser's are not searchable)
     return el.tagName === "INPUT" && !el.readOnly && TEXT_TYPES.has((el.getAttribute("type") || "").toLowerCase());
   }
   window.addEventListener("keydown", (event) => {

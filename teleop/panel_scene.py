@@ -162,6 +162,7 @@ class FollowCamera:
                 continue
             else:
                 offset = np.asarray(client.camera.position) - np.asarray(client.camera.look_at)
-            with client.atomic():
-                client.camera.look_at, client.camera.position = target, target + offset
+            with client.atomic():  # position first: viser moves look_at with it, so look_at is set after
+                client.camera.position = target + offset
+                client.camera.look_at = target
             self._targets[client_id] = target

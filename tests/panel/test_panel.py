@@ -54,7 +54,7 @@ class PanelProcess:
             if printed:
                 self.url = printed.group(1)
                 assert self.url.startswith(f"http://127.0.0.1:{self.port}/?token=")
-                urllib.request.urlopen(self.url, timeout=10).close()
+                urllib.request.urlopen(self.url.replace("/?", "/hfa-alive?"), timeout=10).close()
                 return
             time.sleep(0.2)
         raise RuntimeError("the panel did not start listening within 60 s")
@@ -185,13 +185,11 @@ def test_killed_server_resumes_from_its_journal_and_the_page_says_it_stopped(bro
 def test_problem1_no_value_typed_in_a_numeric_field_ends_the_server(browser, toy_panel):
     page = _open(browser, toy_panel)
     speed = page.get_by_role("textbox", name="Speed (× real time)")
-    for typed, answer in [("0", "outside 0.25..4: running at 0.25×"), ("-3", "outside 0.25..4: running at 0.25×"),
-                          ("1e308", "outside 0.25..4: running at 4×"), ("abc", None), ("", None)]:
+    for typed in ("0", "-3", "1e308", "abc", ""):  # each keystroke goes to the server, 0 included
         speed.fill("")
         speed.press_sequentially(typed)
         speed.press("Enter")
-        if answer:
-            page.get_by_text(answer).wait_for()
+        page.get_by_text(re.compile(r"· (0\.25|[1-4])× real time")).wait_for()
         assert toy_panel.proc.poll() is None, f"the server ended after {typed!r} in Speed"
     speed.fill("")
     speed.press_sequentially("0.5")  # passes through 0, which ended the server

@@ -69,7 +69,7 @@ def _write(tmp_path, doc):
 
 
 @pytest.mark.parametrize("edit, message", [
-    (lambda d: d.update(format_version=2), r"format/format_version: this toolkit reads 'hfa-demo' version 1, the file says 'hfa-demo' version 2"),
+    (lambda d: d.update(format_version=2), r"format/format_version: this toolkit reads 'hfa-demo' version 1, the file has format 'hfa-demo', format_version 2"),
     (lambda d: d["world"].update(kind="mars"), r"world.kind: must be one of \['toy', 'humanoid'\], got 'mars'"),
     (lambda d: d["phases"][0]["events"][3].update(state="fly"), r"phases\[0\].events\[3\].state: 'fly' is not a state"),
     (lambda d: d["phases"][0]["events"][3].update(tick=-1), r"phases\[0\].events\[3\].tick: -1 is not a whole number"),
