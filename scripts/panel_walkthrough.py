@@ -5,7 +5,9 @@ and the highlighted state), decides with the paper's forwardL/forwardR protocol
 (:class:`hfa.demonstrators.ForwardLRDemonstrator`) and presses the state keys, polling the page as
 often as it can (a few times a second, about a person's reaction time). Training from start poses
 1, 2 and 3, then testing from each with corrections when the robot keeps doing what the protocol
-would not, then saving. Prints one JSON object: wall seconds per phase, directives, examples.
+would not, then saving, then ``hfa eval`` of the saved automaton. Prints one JSON object: wall
+seconds from the command to the first usable page and from the page to the saved automaton, per
+episode, directives, examples, and the evaluation.
 
     python scripts/panel_walkthrough.py --library /tmp/walk/library.json
 """
@@ -18,23 +20,24 @@ import re
 import subprocess
 import sys
 import time
-import urllib.request
 from pathlib import Path
 
 from hfa.demonstrators import ForwardLRDemonstrator
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _panel_process import CHROMIUM_ARGS, start_panel, stop_panel  # noqa: E402
 
 KEYS = {"left": "1", "right": "2", "forwardL": "3", "forwardR": "4"}
 TURN_UNTIL_PX = 160
 """Stop turning once the ball is this near the centre: wider than the protocol's 60 px, as a person
 glancing at the page a few times a second would (60 px is 0.4 s of a 30 deg/s turn)."""
-ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"]
 
 
 _READ_JS = """() => {
   const svg = document.querySelector("svg[data-active]");
   const texts = [...document.querySelectorAll("p, div")].map(e => e.innerText);
   return [svg.dataset.active, svg.dataset.mode, texts.find(t => t.startsWith("ball_x = ")) || "",
-          texts.find(t => t.includes("(ground truth)") && t.length < 200) || ""];
+          texts.filter(t => t.includes("session clock") && t.includes("latest states")).sort((a, b) => a.length - b.length)[0] || ""];
 }"""
 
 
@@ -52,17 +55,16 @@ def _press(page, key: str, state: str) -> None:
 
 
 def _episode(page, start: int, *, testing: bool, limit_s: float, counts: dict) -> dict:
-    _choose_start(page, start)
     if testing and page.locator('svg[data-mode="training"]').count():
         page.keyboard.press("T")
         page.locator('svg[data-mode="testing"]').wait_for()
     counts["episodes"] += 1
-    page.keyboard.press("R")
+    page.get_by_role("button", name=str(start), exact=True).click()  # reset to that start pose
     page.get_by_text(re.compile(rf"episode {counts['episodes']} ")).first.wait_for()
     demo, t0, disagree_since = ForwardLRDemonstrator(stop_turning_within_px=TURN_UNTIL_PX), time.monotonic(), None
     while time.monotonic() - t0 < limit_s:
         state, features, status = _read(page)
-        if "reached the ball" in status or "fallen" in status:
+        if "reached the ball in" in status or "fell after" in status:
             break
         want = demo.choose(state if state in KEYS else "start", features)
         if want == state:
@@ -80,44 +82,28 @@ def _episode(page, start: int, *, testing: bool, limit_s: float, counts: dict) -
         else:
             counts["directives"] += 1
             _press(page, KEYS[want], want)
+    reached = re.search(r"reached the ball in ([\d.]+) s", status)
     return {"start": start, "testing": testing, "wall_s": round(time.monotonic() - t0, 1),
-            "reached": "reached the ball" in status, "fell": "fallen" in status}
+            "reached_in_s": float(reached.group(1)) if reached else None, "fell": "fell after" in status}
 
 
-def _choose_start(page, start: int) -> None:
-    page.get_by_role("combobox", name="Start pose").click()
-    page.get_by_role("option", name=str(start), exact=True).click()
-    page.evaluate("document.activeElement.blur()")  # keys go to the hotkeys, not the dropdown
-
-
-def _wait_http(url: str, timeout_s: float = 60.0) -> None:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        try:
-            urllib.request.urlopen(url, timeout=1).close()
-            return
-        except OSError:
-            time.sleep(0.2)
-    raise RuntimeError(f"{url} did not answer within {timeout_s} s")
-
-
-def main(*, library: str, port: int, limit_s: float, world: str) -> int:
+def main(*, library: str, port: int, limit_s: float, world: str, trials: int) -> int:
     from playwright.sync_api import sync_playwright
 
     lib = Path(library)
     lib.parent.mkdir(parents=True, exist_ok=True)
-    journal = lib.with_suffix(".journal.jsonl")
-    log = open(lib.with_suffix(".panel.log"), "w")
-    proc = subprocess.Popen([sys.executable, "-m", "teleop.panel", "--world", world, "--port", str(port), "--library", str(lib),
-                             "--journal", str(journal)], stdout=log, stderr=subprocess.STDOUT)
+    t_command = time.monotonic()
+    proc, url, printed_s = start_panel(world=world, port=port, library=lib, journal=lib.with_suffix(".journal.jsonl"),
+                                       log=lib.with_suffix(".panel.log"))
     try:
-        _wait_http(f"http://127.0.0.1:{port}")
         with sync_playwright() as pw:
-            browser = pw.chromium.launch(executable_path="/usr/bin/chromium", args=ARGS)
+            browser = pw.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
             page = browser.new_page(viewport={"width": 1400, "height": 1000})
             page.set_default_timeout(60_000)
-            page.goto(f"http://127.0.0.1:{port}")
+            page.goto(url)
             page.locator("svg[data-active]").wait_for()
+            page.get_by_role("button", name="left (1)", exact=True).wait_for()
+            usable_s = time.monotonic() - t_command
             counts, episodes, t0 = {"directives": 0, "corrections": 0, "episodes": 0}, [], time.monotonic()
             for testing in (False, True):
                 for start in (1, 2, 3):
@@ -125,14 +111,20 @@ def main(*, library: str, port: int, limit_s: float, world: str) -> int:
                     print(json.dumps(episodes[-1]), file=sys.stderr)
             page.get_by_role("tab", name="Library").click()
             page.get_by_role("button", name="Save 'ball_servo' to the library").click()
-            page.get_by_text(re.compile("saved 'ball_servo'")).wait_for()
-            total_s = time.monotonic() - t0
+            page.get_by_text(re.compile("saved ball_servo")).wait_for()
+            saved_s = time.monotonic() - t0
             browser.close()
-        entry = json.loads(lib.read_text())["automata"]["ball_servo"]
-        print(json.dumps({"world": world, "total_wall_s": round(total_s, 1), **counts, "n_examples": len(entry["examples"]), "episodes": episodes}))
     finally:
-        proc.terminate()
-        proc.wait(timeout=30)
+        stop_panel(proc)
+    entry = json.loads(lib.read_text())["automata"]["ball_servo"]
+    run = subprocess.run([sys.executable, "-m", "hfa.cli", "eval", "ball_servo", "--library", str(lib), "--world", world,
+                          "--starts", "1,2,3", "--trials", str(trials), "--json"], capture_output=True, text=True, check=True)
+    figures = json.loads(run.stdout)
+    print(json.dumps({"world": world, "address_printed_s": round(printed_s, 1), "first_usable_page_s": round(usable_s, 1),
+                      "page_to_saved_s": round(saved_s, 1), **counts, "n_examples": len(entry["examples"]), "episodes": episodes,
+                      "eval": {"success_rate": figures["success_rate"], "median_time_s": figures["median_time_s"],
+                               "per_start": {k: f"{v['n_success']}/{v['n_trials']}" for k, v in figures["per_start"].items()},
+                               "n_fell": sum(v["n_fell"] for v in figures["per_start"].values())}}))
     return 0
 
 
@@ -142,5 +134,6 @@ if __name__ == "__main__":
     parser.add_argument("--port", type=int, default=8091)
     parser.add_argument("--limit-s", type=float, default=90.0, help="wall seconds per episode at most")
     parser.add_argument("--world", choices=["humanoid", "toy"], default="humanoid")
+    parser.add_argument("--trials", type=int, default=2, help="hfa eval trials per start pose of the saved automaton")
     a = parser.parse_args()
-    sys.exit(main(library=a.library, port=a.port, limit_s=a.limit_s, world=a.world))
+    sys.exit(main(library=a.library, port=a.port, limit_s=a.limit_s, world=a.world, trials=a.trials))

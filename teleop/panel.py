@@ -141,7 +141,7 @@ class Panel:
         run = "paused" if cmd.paused else f"{cmd.speed:g}× real time"
         self._set(c.status, "status", (
             f"**{snap['name']}** · {snap['mode']} · state **{snap['state']}** · t = {snap['time_s']:.1f} s · episode {snap['episode']} · {run}\n\n"
-            f"{clock_line(cmd.session, self.world.tick_s)}\n\n"
+            f"{clock_line(cmd.session, self.world.tick_s, dropped=len(cmd.dropped))}\n\n"
             f"latest states: {' → '.join(self.trail)}\n\n{cmd.ended or self._truth()}"))
 
     def _truth(self) -> str:
@@ -149,13 +149,13 @@ class Panel:
         return f"ball {outcome(self.world)['final_distance_m']:.2f} m away (ground truth)"
 
 
-def clock_line(session, tick_s: float, budget_s: float = BUDGET_S) -> str:
-    """The session's clock against the paper's training budget, and what has been taught."""
+def clock_line(session, tick_s: float, *, dropped: int = 0, budget_s: float = BUDGET_S) -> str:
+    """The session's clock against the paper's training budget, and what has been taught (less what was just dropped)."""
     used_s = session.tick * tick_s
     n_directives = sum(r["op"] == "direct" for r in session.records)
     left = f"{_mmss(budget_s - used_s)} left" if used_s <= budget_s else f"{_mmss(used_s - budget_s)} over"
     return (f"session clock {_mmss(used_s)} of the {_mmss(budget_s)} budget ({left}) · "
-            f"{len(session.automaton.examples)} examples · {n_directives} directives")
+            f"{len(session.automaton.examples) - dropped} examples · {n_directives} directives")
 
 
 def _mmss(seconds: float) -> str:

@@ -82,8 +82,17 @@ def toy_panel(tmp_path):
     panel.stop()
 
 
-def _open(browser, panel: PanelProcess):
-    page = browser.new_page(viewport={"width": 1000, "height": 800})
+@pytest.fixture
+def context(browser):
+    """A browser context per test: every page a test opens is closed after it, passed or not (an open
+    page keeps rendering in software and slows every later test)."""
+    ctx = browser.new_context(viewport={"width": 1000, "height": 800})
+    yield ctx
+    ctx.close()
+
+
+def _open(context, panel: PanelProcess):
+    page = context.new_page()
     page.set_default_timeout(WAIT_MS)
     page.goto(panel.url)
     page.locator("svg[data-active]").wait_for()
@@ -122,12 +131,27 @@ def _train_to_the_ball(page) -> None:
     _wait_active(page, "forwardR", "training")
 
 
-def test_train_test_save_and_refuse_a_bad_library(browser, toy_panel, tmp_path):
-    page = _open(browser, toy_panel)
+def _steer_to_the_ball(page, timeout_s: float = 150.0) -> None:
+    """Direct the toy robot to the ball as the paper's protocol does: turn toward it when it is off centre, else walk."""
+    deadline, current = time.monotonic() + timeout_s, "start"
+    while time.monotonic() < deadline and not page.get_by_text(re.compile(r"reached the ball in|fell after")).count():
+        x = _feature(page, "ball_x")
+        if x < 0:  # not in view: keep turning, or turn left
+            want = current if current in ("left (1)", "right (2)") else "left (1)"
+        else:
+            want = "left (1)" if x < 240 else "right (2)" if x > 400 else "forwardL (3)"
+        if want != current:
+            _press(page, want)
+            current = want
+        time.sleep(0.1)
+
+
+def test_train_test_save_and_refuse_a_bad_library(context, toy_panel, tmp_path):
+    page = _open(context, toy_panel)
     _train_to_the_ball(page)
     page.get_by_text(re.compile(r"4 examples")).first.wait_for()
 
-    other = _open(browser, toy_panel)  # a second tab sees the same session
+    other = _open(context, toy_panel)  # a second tab sees the same session
     _wait_active(other, "forwardR", "training")
     other.close()
 
@@ -158,8 +182,8 @@ def test_train_test_save_and_refuse_a_bad_library(browser, toy_panel, tmp_path):
     page.close()
 
 
-def test_killed_server_resumes_from_its_journal_and_the_page_says_it_stopped(browser, toy_panel, tmp_path):
-    page = _open(browser, toy_panel)
+def test_killed_server_resumes_from_its_journal_and_the_page_says_it_stopped(context, toy_panel, tmp_path):
+    page = _open(context, toy_panel)
     _press(page, "forwardL (3)")
     _wait_active(page, "forwardL", "training")
     _press(page, "left (1)")
@@ -170,7 +194,7 @@ def test_killed_server_resumes_from_its_journal_and_the_page_says_it_stopped(bro
 
     again = PanelProcess(tmp_path, world="toy")
     try:
-        page = browser.new_page()
+        page = context.new_page()
         page.set_default_timeout(WAIT_MS)
         page.goto(again.url)
         page.get_by_role("button", name="Resume it").click()
@@ -182,8 +206,8 @@ def test_killed_server_resumes_from_its_journal_and_the_page_says_it_stopped(bro
         again.stop()
 
 
-def test_problem1_no_value_typed_in_a_numeric_field_ends_the_server(browser, toy_panel):
-    page = _open(browser, toy_panel)
+def test_problem1_no_value_typed_in_a_numeric_field_ends_the_server(context, toy_panel):
+    page = _open(context, toy_panel)
     speed = page.get_by_role("textbox", name="Speed (× real time)")
     for typed in ("0", "-3", "1e308", "abc", ""):  # each keystroke goes to the server, 0 included
         speed.fill("")
@@ -213,13 +237,11 @@ def test_problem1_no_value_typed_in_a_numeric_field_ends_the_server(browser, toy
     page.close()
 
 
-def test_problem2_an_episode_that_reaches_the_ball_pauses_and_agrees_with_hfa_eval(browser, toy_panel):
+def test_problem2_an_episode_that_reaches_the_ball_pauses_and_agrees_with_hfa_eval(context, toy_panel):
     from teleop.evaluation import evaluate
 
-    page = _open(browser, toy_panel)
-    page.get_by_role("textbox", name="Speed (× real time)").fill("4")
-    page.get_by_role("textbox", name="Speed (× real time)").press("Enter")
-    _train_to_the_ball(page)
+    page = _open(context, toy_panel)
+    _steer_to_the_ball(page)
     reached = page.get_by_text(re.compile(r"reached the ball in [\d.]+ s"))
     reached.wait_for()
     first = _status(page)
@@ -228,8 +250,10 @@ def test_problem2_an_episode_that_reaches_the_ball_pauses_and_agrees_with_hfa_ev
     _tab(page, "Library")
     page.get_by_role("button", name="Save 'ball_servo' to the library").click()
     page.get_by_text(re.compile("saved ball_servo")).wait_for()
+    page.keyboard.press("T")  # test from the start of the next episode, as hfa eval does
+    page.get_by_role("button", name="Test ✓").wait_for()
     page.get_by_role("button", name="1", exact=True).click()  # reset to pose 1: episode 1, seed 1
-    page.keyboard.press("T")
+    page.get_by_text(re.compile(r"episode 1 ")).wait_for()
     reached.wait_for()
     shown_s = float(re.search(r"reached the ball in ([\d.]+) s", _status(page)).group(1))
     figures = evaluate(str(toy_panel.library), "ball_servo", world={"kind": "toy", "params": {}}, starts=[1], trials=1, seed=1,
@@ -239,8 +263,8 @@ def test_problem2_an_episode_that_reaches_the_ball_pauses_and_agrees_with_hfa_ev
     page.close()
 
 
-def test_problem3_hotkeys_work_whatever_has_the_focus_but_a_text_field(browser, toy_panel):
-    page = _open(browser, toy_panel)
+def test_problem3_hotkeys_work_whatever_has_the_focus_but_a_text_field(context, toy_panel):
+    page = _open(context, toy_panel)
     page.get_by_role("button", name="2", exact=True).click()  # the start pose: a button, then R resets to it
     page.get_by_text(re.compile(r"episode 1 ")).wait_for()
     page.keyboard.press("R")
@@ -253,7 +277,7 @@ def test_problem3_hotkeys_work_whatever_has_the_focus_but_a_text_field(browser, 
     page.get_by_role("slider", name="Speed (× real time)").focus()
     page.keyboard.press("P")
     page.get_by_text(re.compile(r"episode 2 · paused")).wait_for()
-    name = page.get_by_role("textbox", name="Name")
+    name = page.get_by_role("textbox", name="Name", exact=True)
     name.fill("")
     name.press_sequentially("Twp")  # typing in a text field: no hotkey fires
     assert name.input_value() == "Twp"
@@ -275,8 +299,8 @@ def _blue_pixels_in_view(page) -> int:
     return int(((b > 120) & (b > r + 60) & (b > g + 40)).sum())
 
 
-def test_problem4_the_follow_camera_keeps_the_robot_in_view_after_a_reset(browser, toy_panel):
-    page = _open(browser, toy_panel)
+def test_problem4_the_follow_camera_keeps_the_robot_in_view_after_a_reset(context, toy_panel):
+    page = _open(context, toy_panel)
     page.set_viewport_size({"width": 1400, "height": 1000})
     for pose in ("2", "3", "1", "2"):
         page.get_by_role("button", name=pose, exact=True).click()
@@ -287,8 +311,8 @@ def test_problem4_the_follow_camera_keeps_the_robot_in_view_after_a_reset(browse
     page.close()
 
 
-def test_problem5_answers_beside_the_control_mode_highlighted_layout_still(browser, toy_panel):
-    page = _open(browser, toy_panel)
+def test_problem5_answers_beside_the_control_mode_highlighted_layout_still(context, toy_panel):
+    page = _open(context, toy_panel)
     button = page.get_by_role("button", name="left (1)")
     before = button.bounding_box()
     for label in ("left (1)", "forwardL (3)", "right (2)", "forwardR (4)", "left (1)", "forwardL (3)"):
@@ -313,8 +337,8 @@ def test_problem5_answers_beside_the_control_mode_highlighted_layout_still(brows
     page.close()
 
 
-def test_problem6_undo_after_drop_brings_the_dropped_examples_back(browser, toy_panel):
-    page = _open(browser, toy_panel)
+def test_problem6_undo_after_drop_brings_the_dropped_examples_back(context, toy_panel):
+    page = _open(context, toy_panel)
     _train_to_the_ball(page)
     page.keyboard.press("R")
     page.get_by_text(re.compile(r"episode 1 ")).wait_for()
@@ -337,8 +361,8 @@ def test_problem6_undo_after_drop_brings_the_dropped_examples_back(browser, toy_
     page.close()
 
 
-def test_problem7_and_the_hierarchy_built_by_clicks(browser, toy_panel):
-    page = _open(browser, toy_panel)
+def test_problem7_and_the_hierarchy_built_by_clicks(context, toy_panel):
+    page = _open(context, toy_panel)
     _train_to_the_ball(page)
     _tab(page, "Library")
     page.get_by_role("button", name="Save 'ball_servo' to the library").click()
@@ -347,7 +371,7 @@ def test_problem7_and_the_hierarchy_built_by_clicks(browser, toy_panel):
     states = page.get_by_role("textbox", name=re.compile(r"^States"))
     assert states.evaluate("e => e.tagName") == "TEXTAREA" and "forwardR=walk_forward" in states.input_value()
     assert states.evaluate("e => e.scrollHeight <= e.clientHeight + 2"), "the states field cuts its default off"
-    page.get_by_role("textbox", name="Name").fill("approach")
+    page.get_by_role("textbox", name="Name", exact=True).fill("approach")
     states.fill("")
     page.get_by_role("combobox", name="Behaviour").click()
     page.get_by_role("option", name="automaton:ball_servo").click()
@@ -384,10 +408,10 @@ def _magenta_pixels(page, image) -> int:
         for (let i = 0; i < d.length; i += 4) if (d[i] > 200 && d[i + 1] < 60 && d[i + 2] > 200) n++; return n; }""")
 
 
-def test_problem8_each_camera_caption_says_what_its_image_shows(browser, tmp_path):
+def test_problem8_each_camera_caption_says_what_its_image_shows(context, tmp_path):
     panel = PanelProcess(tmp_path, world="humanoid")
     try:
-        page = _open(browser, panel)
+        page = _open(context, panel)
         page.set_viewport_size({"width": 1400, "height": 1000})
         page.get_by_text(re.compile(r"left camera \(master\): ball boxed")).wait_for()
         page.keyboard.press("P")

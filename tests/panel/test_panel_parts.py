@@ -19,9 +19,9 @@ from hfa.learners.examples import ExampleSet
 from hfa.library import Library
 from hfa.toy import ToyWorld
 from teleop.errors import SessionError
-from teleop.panel import Panel, exposure_warning
-from teleop.panel_diagram import diagram_svg
-from teleop.panel_library import LibraryOps, parse_states
+from teleop.panel import Panel
+from teleop.panel_diagram import diagram_svg, tree_markdown
+from teleop.panel_library import LibraryOps, add_state, parse_states
 from teleop.panel_views import draw_box
 
 
@@ -83,10 +83,24 @@ def test_upload_merges_a_valid_library_and_refuses_a_bad_one_unchanged(tmp_path)
     assert target.read_bytes() == before
 
 
-def test_panel_warns_when_listening_beyond_loopback():
-    assert "no authentication" in exposure_warning("0.0.0.0", 8080)
-    assert "192.168.1.5:9000" in exposure_warning("192.168.1.5", 9000)
-    assert exposure_warning("127.0.0.1", 8080) is None and exposure_warning("localhost", 8080) is None
+def test_add_state_names_a_library_automaton_state_after_it_and_numbers_repeats():
+    text, name = add_state("", "", "automaton:ball_servo")
+    assert (text, name) == ("ball_servo=automaton:ball_servo", "ball_servo")
+    text, name = add_state(text, "", "automaton:ball_servo")
+    assert name == "ball_servo2" and parse_states(text) == {"ball_servo": {"automaton": "ball_servo"},
+                                                             "ball_servo2": {"automaton": "ball_servo"}}
+    with pytest.raises(SessionError, match="named twice"):
+        add_state(text, "ball_servo", "stop")
+
+
+def test_tree_markdown_gives_thresholds_leaf_probabilities_and_the_examples_of_each_leaf():
+    auto = ball_servo_automaton()
+    assert "no tree yet" in tree_markdown(auto, "start")
+    for x, state in ((100.0, "left"), (500.0, "right")):
+        auto.examples.record("start", state, {"ball_x": x, "ball_visible": True, "done": False, "failed": False}, time_s=x / 100)
+    text = tree_markdown(auto.fit(), "start")
+    assert "if ball_x ≤ 300:" in text and "→ **left 1.00** (1 examples: t=1.0)" in text and "→ **right 1.00**" in text
+    assert "no examples start here" in tree_markdown(auto, "forwardL")
 
 
 def _run_until(panel, done, timeout_s: float = 30.0) -> None:
@@ -111,14 +125,15 @@ def test_panel_loop_saves_loads_to_test_blames_and_deletes_through_the_queue(tmp
     try:
         panel = Panel(server, ToyWorld(), {"kind": "toy", "params": {}}, library=tmp_path / "lib.json", journal=tmp_path / "j.jsonl")
         cmd = panel.commands
+        c = panel.controls
         panel.enqueue("direct", state="left")
         panel.enqueue("direct", state="nonsense")
-        _run_until(panel, lambda: "direct refused" in cmd.message)
+        _run_until(panel, lambda: "direct refused" in c.drive_note.content)
         assert cmd.session.state == "left" and len(cmd.session.automaton.examples) == 2
         panel.enqueue("save")
-        _run_until(panel, lambda: "saved" in cmd.message)
+        _run_until(panel, lambda: "saved" in c.save_note.content)
         panel.enqueue("save", name="ball_servo_2")
-        _run_until(panel, lambda: "saved 'ball_servo_2'" in cmd.message)
+        _run_until(panel, lambda: "saved **ball_servo_2**" in c.save_note.content)
         assert Library(tmp_path / "lib.json").names() == ["ball_servo", "ball_servo_2"]
         assert panel.controls.save.label == "Save 'ball_servo_2' to the library" and panel.controls.save_name.value == "ball_servo_2"
         panel.enqueue("load", name="ball_servo", purpose="test")
@@ -129,6 +144,24 @@ def test_panel_loop_saves_loads_to_test_blames_and_deletes_through_the_queue(tmp
         assert panel.controls.blame_md.visible and "Wrong: start → left" in panel.controls.blame_md.content
         panel.enqueue("delete", name="ball_servo")
         _run_until(panel, lambda: Library(tmp_path / "lib.json").names() == ["ball_servo_2"])
+    finally:
+        server.stop()
+
+
+def test_the_loop_survives_an_error_in_a_tick_logs_it_and_shows_it(tmp_path, capsys):
+    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    try:
+        panel = Panel(server, ToyWorld(), {"kind": "toy", "params": {}}, library=tmp_path / "lib.json", journal=tmp_path / "j.jsonl")
+        session = panel.commands.session
+        session.step = lambda n=1: 1 / 0  # a bug in a tick, as speed 0 was
+        _run_until(panel, lambda: panel.commands.paused)
+        assert "ZeroDivisionError" in panel.controls.sim_note.content and "ZeroDivisionError" in capsys.readouterr().err
+        del session.step
+        for factor in (0, -1, 1e308, float("nan"), "abc", None, ""):
+            panel.enqueue("speed", factor=factor)
+        panel.enqueue("pause")
+        _run_until(panel, lambda: session.tick > 3)
+        assert panel.commands.speed == 4.0
     finally:
         server.stop()
 
