@@ -131,7 +131,14 @@ def _train_to_the_ball(page) -> None:
     _wait_active(page, "forwardR", "training")
 
 
-def _steer_to_the_ball(page, timeout_s: float = 150.0) -> None:
+def _speed(page, factor: str) -> None:
+    box = page.get_by_role("textbox", name="Speed (× real time)")
+    box.fill(factor)
+    box.press("Enter")
+    page.get_by_text(re.compile(rf"· {re.escape(factor)}× real time")).wait_for()
+
+
+def _steer_to_the_ball(page, timeout_s: float = 240.0) -> None:
     """Direct the toy robot to the ball as the paper's protocol does: turn toward it when it is off centre, else walk."""
     deadline, current = time.monotonic() + timeout_s, "start"
     while time.monotonic() < deadline and not page.get_by_text(re.compile(r"reached the ball in|fell after")).count():
@@ -139,7 +146,7 @@ def _steer_to_the_ball(page, timeout_s: float = 150.0) -> None:
         if x < 0:  # not in view: keep turning, or turn left
             want = current if current in ("left (1)", "right (2)") else "left (1)"
         else:
-            want = "left (1)" if x < 240 else "right (2)" if x > 400 else "forwardL (3)"
+            want = "left (1)" if x < 220 else "right (2)" if x > 420 else "forwardL (3)"
         if want != current:
             _press(page, want)
             current = want
@@ -241,6 +248,7 @@ def test_problem2_an_episode_that_reaches_the_ball_pauses_and_agrees_with_hfa_ev
     from teleop.evaluation import evaluate
 
     page = _open(context, toy_panel)
+    _speed(page, "0.25")  # a slow clock, so that a page read late still steers in time
     _steer_to_the_ball(page)
     reached = page.get_by_text(re.compile(r"reached the ball in [\d.]+ s"))
     reached.wait_for()
@@ -250,6 +258,7 @@ def test_problem2_an_episode_that_reaches_the_ball_pauses_and_agrees_with_hfa_ev
     _tab(page, "Library")
     page.get_by_role("button", name="Save 'ball_servo' to the library").click()
     page.get_by_text(re.compile("saved ball_servo")).wait_for()
+    _speed(page, "4")
     page.keyboard.press("T")  # test from the start of the next episode, as hfa eval does
     page.get_by_role("button", name="Test ✓").wait_for()
     page.get_by_role("button", name="1", exact=True).click()  # reset to pose 1: episode 1, seed 1
