@@ -97,6 +97,8 @@ class Panel:
 
     def _tick(self) -> None:
         cmd = self.commands
+        if cmd.watching is not None and not cmd.play():
+            return
         cmd.session.step()
         self._track()
         self.plots.add(self.world.time_s, self.world.observe())
@@ -167,7 +169,7 @@ def _interrupt(signum, frame) -> None:
 
 
 def main(*, host: str = "127.0.0.1", port: int = 8080, library: str = "hfa-library.json", journal: str | None = None,
-         world: str = "humanoid", seed: int = 0, load: str | None = None) -> int:
+         world: str = "humanoid", seed: int = 0, load: str | None = None, watch: str | None = None) -> int:
     """Serve the panel until interrupted (Ctrl-C or SIGTERM); print the address to open, token included."""
     library_path = Path(library).absolute()
     journal_path = Path(journal) if journal else library_path.with_name(library_path.stem + ".journal.jsonl")
@@ -185,6 +187,8 @@ def main(*, host: str = "127.0.0.1", port: int = 8080, library: str = "hfa-libra
         panel = Panel(server, sim, spec, library=library_path, journal=journal_path, seed=seed)
         if load is not None:
             panel.enqueue("load", name=load, purpose="train")
+        if watch is not None:
+            panel.enqueue("watch", path=watch)
         where = "" if host in LOOPBACK else f" (listening on {host}; anyone with this address and token can drive the robot)"
         print(f"hfa panel: open {guard.url()}{where}", flush=True)
         panel.run(stop)
@@ -205,8 +209,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--world", choices=["humanoid", "toy"], default="humanoid", help="the simulated world")
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode")
     p.add_argument("--load", metavar="NAME", help="reopen the library's automaton NAME for more training at start")
+    p.add_argument("--watch", metavar="DEMO", help="play a recorded demonstration (demos/*.json) in the page at start")
     p.set_defaults(func=lambda a: main(host=a.host, port=a.port, library=a.library, journal=a.journal, world=a.world, seed=a.seed,
-                                       load=a.load))
+                                       load=a.load, watch=a.watch))
 
 
 if __name__ == "__main__":

@@ -22,11 +22,12 @@ from hfa.automaton import FLAGS
 from hfa.behaviors.atomic import ATOMIC
 from hfa.errors import Error
 from hfa.library import Library
-from teleop import evaluation, worlds
+from teleop import demonstration, evaluation, worlds
 from teleop.errors import SessionError
 from teleop.journal import Journal, resume
 from teleop.panel_gui import DEFAULT_FEATURES, DEFAULT_STATES
 from teleop.panel_library import AUTOMATON, LibraryOps, add_state, parse_states
+from teleop.events import BEGIN_FIELDS
 from teleop.session import Session
 
 SPEEDS = (0.25, 4.0)
@@ -36,8 +37,10 @@ NOTES = {"direct": "drive_note", "test": "drive_note", "train": "drive_note", "t
          "wrong": "drive_note", "forget": "drive_note", "resume": "drive_note", "fresh": "drive_note",
          "reset": "sim_note", "pause": "sim_note", "speed": "sim_note", "save": "save_note",
          "load": "library_note", "delete": "library_note", "download": "library_note", "upload": "library_note",
-         "create": "form_note", "add_state": "form_note", "describe": "form_note"}
+         "create": "form_note", "add_state": "form_note", "describe": "form_note", "watch": "library_note"}
 """Which note, beside which controls, answers each command."""
+DIRECTIVES = ("direct", "test", "train", "toggle", "undo", "wrong", "forget", "reset", "save")
+"""What a person may not do to a demonstration being played."""
 
 
 def _plural(n: int, word: str) -> str:
@@ -63,6 +66,7 @@ class Commands:
         self.blamed: list = []
         self.dropped: list = []  # dropped on "Drop", forgotten by the session at the next command unless U brings them back
         self.ended: str | None = None
+        self.watching: list | None = None  # while a demonstration plays: its phases still to come, and this phase's events
         if journal.exists():
             controls.resume.visible = True
             controls.resume_md.content = f"A journal from an earlier run is at `{journal}`. Resume it, or start anew (it is kept)."
@@ -74,6 +78,8 @@ class Commands:
         note = getattr(self.controls, NOTES.get(op, "drive_note"))
         note.content = ""
         try:
+            if self.watching is not None and op in DIRECTIVES:
+                raise SessionError("a demonstration is playing: wait for its end, or start a new session (New automaton, or Resume)")
             if op != "undo":
                 self._commit_drop()
             answer = getattr(self, f"_op_{op}")(**args)
@@ -98,7 +104,7 @@ class Commands:
     def _switch(self, session: Session) -> None:
         if self.session is not None:
             self.session.close()
-        self.session, self.blamed, self.dropped, self.ended = session, [], [], None
+        self.session, self.blamed, self.dropped, self.ended, self.watching = session, [], [], None, None
         self.controls.resume.visible = self.controls.confirm.visible = False
         self.controls.set_states(session.state_names)
         self._show_name()
@@ -147,6 +153,44 @@ class Commands:
         session, report = resume(self.journal_path, world=self.world, library=self.library.path)
         self._switch(session)
         return str(report)
+
+    def _op_watch(self, *, path: str) -> str:
+        """Play a recorded demonstration in this world at the panel's speed; the library is not written."""
+        demo = demonstration.load(path)
+        if demo["world"] != self.world_spec:
+            raise SessionError(f"{path}: recorded in the world {demo['world']}; this panel runs {self.world_spec}")
+        self.watching = [path, list(demo["phases"]), []]
+        self._next_phase()
+        return f"playing `{path}`: {_plural(len(demo['phases']), 'phase')}"
+
+    def _next_phase(self) -> None:
+        path, phases, _ = self.watching
+        phase = phases.pop(0)
+        begin = {k: phase[k] for k in BEGIN_FIELDS if k != "world"} | {"world": self.world_spec}
+        session = Session.from_begin(begin, world=self.world, library=self.library.path)
+        self._switch(session)
+        self.watching = [path, phases, list(phase["events"]) + [{"op": "end", "tick": phase["end_tick"]}]]
+        self.paused = False
+
+    def play(self) -> bool:
+        """Before a tick while watching: apply the demonstration's records that are due, then the next phase or the end.
+
+        Returns False when the demonstration has ended (no tick follows).
+        """
+        session, events = self._session(), self.watching[2]
+        while events and events[0]["tick"] <= session.tick:
+            event = events.pop(0)
+            if event["op"] != "end":
+                session.apply(event, save=False)
+            elif self.watching[1]:
+                self._next_phase()
+                return True
+            else:
+                path, self.watching, self.paused = self.watching[0], None, True
+                self.controls.sim_note.content = (f"`{path}` played to its end: {_plural(len(session.automaton.examples), 'example')}. "
+                                                  "Paused; start a new session, or resume yours, to train.")
+                return False
+        return True
 
     def _op_fresh(self) -> None:
         self._op_create(name="ball_servo", states=DEFAULT_STATES, features=list(DEFAULT_FEATURES))
@@ -247,7 +291,7 @@ class Commands:
 
     def check_end(self) -> None:
         """After a tick: once the robot has reached the ball or fallen, pause and say so, as an eval trial ends."""
-        if self.ended is None and self.session is not None and evaluation.reach_over(self.world):
+        if self.ended is None and self.session is not None and self.watching is None and evaluation.reach_over(self.world):
             truth = worlds.outcome(self.world)
             t = self.world.time_s
             if evaluation.reach_success(truth):

@@ -109,6 +109,8 @@ class Controls:
         self._button("Download library file", "download", None, client=True)
         upload = gui.add_upload_button("Upload library file", mime_type="application/json")
         upload.on_upload(lambda _: self.enqueue("upload", filename=upload.value.name, content=upload.value.content))
+        self.demo_path = gui.add_text("Demonstration file", "", hint="a recorded demonstration, e.g. demos/ball-servo.json")
+        self._button("Watch this demonstration", "watch", None, note="library_note", path=lambda: self.demo_path.value)
         self.library_note = gui.add_markdown("")
         self.library_md = gui.add_markdown("")
 

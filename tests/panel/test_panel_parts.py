@@ -166,6 +166,37 @@ def test_the_loop_survives_an_error_in_a_tick_logs_it_and_shows_it(tmp_path, cap
         server.stop()
 
 
+def test_the_panel_plays_a_recorded_demonstration_to_the_same_examples(tmp_path):
+    from teleop import demonstration
+    from teleop.events import examples_digest
+    from teleop.session import Session
+
+    spec = {"kind": "toy", "params": {}}
+    with Session(ToyWorld(), name="ball_servo", states={"left": "turn_left", "forwardL": "walk_forward"},
+                 features=["ball_x", "ball_visible"], start=1, world_spec=spec) as recorded:
+        recorded.step(5)
+        recorded.direct("left")
+        recorded.step(8)
+        recorded.direct("forwardL")
+        recorded.step(3)
+        demo = demonstration.build(spec, [recorded])
+    demonstration.write(tmp_path / "demo.json", demo)
+    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    try:
+        panel = Panel(server, ToyWorld(), spec, library=tmp_path / "lib.json", journal=tmp_path / "j.jsonl")
+        panel.enqueue("speed", factor=4)
+        panel.enqueue("watch", path=str(tmp_path / "demo.json"))
+        _run_until(panel, lambda: "played to its end" in panel.controls.sim_note.content)
+        session = panel.commands.session
+        assert examples_digest(session.automaton.examples.to_list()) == demo["phases"][0]["examples_sha256"]
+        assert session.tick == demo["phases"][0]["end_tick"] and not (tmp_path / "lib.json").exists()
+        panel.enqueue("watch", path=str(tmp_path / "demo.json"))
+        panel.enqueue("direct", state="left")
+        _run_until(panel, lambda: "a demonstration is playing" in panel.controls.drive_note.content)
+    finally:
+        server.stop()
+
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
