@@ -91,9 +91,11 @@ class Panel:
         try:
             step()
         except Exception as exc:
-            traceback.print_exc()
+            said = f"**paused by an error in the control loop:** {type(exc).__name__}: {exc}"
+            if self.controls.sim_note.content != said:  # once per error, not ten times a second
+                traceback.print_exc()
+                self.controls.sim_note.content = said
             self.commands.paused = True
-            self.controls.sim_note.content = f"**paused by an error in the control loop:** {type(exc).__name__}: {exc}"
 
     def _tick(self) -> None:
         cmd = self.commands
@@ -123,7 +125,8 @@ class Panel:
             handle.content, self._shown[key] = content, content
 
     def _show(self) -> None:
-        c, cmd = self.controls, self.commands
+        self._guarded(self._show_session)  # first: the status and the diagram show even if a view below fails
+        c = self.controls
         self.scene.update()
         if c.follow.value:
             self.follow.update(self.server.get_clients(), self.scene.robot_pose())
@@ -132,6 +135,9 @@ class Panel:
         if self.cameras is not None:
             self.cameras.update()
         self.plots.update()
+
+    def _show_session(self) -> None:
+        c, cmd = self.controls, self.commands
         if cmd.session is None:
             self._set(c.status, "status", "No session yet: resume the earlier one or start a new one.")
             return

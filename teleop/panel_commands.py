@@ -132,8 +132,9 @@ class Commands:
         if behaviour.startswith(AUTOMATON):
             name = behaviour[len(AUTOMATON):]
             entry = Library(self.library.path).entry(name)
-            states = ", ".join(f"{s} ({'automaton ' + r['automaton'] if 'automaton' in r else r['atomic']})"
-                               for s, r in entry["states"].items())
+            refs = {s: r.get("behavior", r) for s, r in entry["states"].items()}
+            states = ", ".join(f"{s} ({'automaton ' + r['automaton'] if 'automaton' in r else r.get('atomic', '?')})"
+                               for s, r in refs.items())
             feats = ", ".join(f["name"] for f in entry.get("features", []))
             text = f"**{name}** (library automaton): states {states}; features {feats}; {_plural(len(entry.get('examples', [])), 'example')}"
         else:

@@ -42,7 +42,7 @@ class CameraViews:
         from humanoid.camera import NATIVE_WIDTH_PX, Window
 
         gui = server.gui
-        self.server, self.world, self.window, self.scale = gui, world, Window.full(width_px), width_px / NATIVE_WIDTH_PX
+        self.server, self.world, self.window, self.scale = server, world, Window.full(width_px), width_px / NATIVE_WIDTH_PX
         blank = np.zeros((self.window.height_px, self.window.width_px, 3), np.uint8)
         self.images, self.captions = {}, {}
         for name, role in CAMERAS:

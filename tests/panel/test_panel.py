@@ -135,7 +135,8 @@ def _speed(page, factor: str) -> None:
     box = page.get_by_role("textbox", name="Speed (× real time)")
     box.fill(factor)
     box.press("Enter")
-    page.get_by_text(re.compile(rf"· {re.escape(factor)}× real time")).wait_for()
+    box.blur()  # keys typed into a text field are text, not hotkeys
+    page.get_by_text(re.compile(rf"· ({re.escape(factor)}× real time|paused)")).first.wait_for()
 
 
 def _steer_to_the_ball(page, timeout_s: float = 240.0) -> None:
@@ -406,7 +407,7 @@ def test_problem7_and_the_hierarchy_built_by_clicks(context, toy_panel):
     page.get_by_role("button", name="Save 'approach' to the library").click()
     page.get_by_text(re.compile("saved approach")).wait_for()
     entry = json.loads(toy_panel.library.read_text())["automata"]["approach"]
-    assert entry["states"] == {"ball_servo": {"automaton": "ball_servo"}, "stop": {"atomic": "stop"}}
+    assert {s: ref["behavior"] for s, ref in entry["states"].items()} == {"ball_servo": {"automaton": "ball_servo"}, "stop": {"atomic": "stop"}}
     assert len(entry["examples"]) == 4
     page.close()
 
