@@ -46,7 +46,7 @@ class CameraViews:
         blank = np.zeros((self.window.height_px, self.window.width_px, 3), np.uint8)
         self.images, self.captions = {}, {}
         for name, role in CAMERAS:
-            self.images[name] = gui.add_image(blank, label=None)
+            self.images[name] = gui.add_image(blank, label=None, format="png")  # lossless: the box keeps its colour
             self.captions[name] = gui.add_markdown(caption(name, role, None))
 
     def update(self) -> None:

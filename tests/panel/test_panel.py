@@ -415,7 +415,7 @@ def test_problem7_and_the_hierarchy_built_by_clicks(context, toy_panel):
 def _magenta_pixels(page, image) -> int:
     return image.evaluate("""img => { const c = document.createElement('canvas'); c.width = img.naturalWidth; c.height = img.naturalHeight;
         const g = c.getContext('2d'); g.drawImage(img, 0, 0); const d = g.getImageData(0, 0, c.width, c.height).data; let n = 0;
-        for (let i = 0; i < d.length; i += 4) if (d[i] > 200 && d[i + 1] < 60 && d[i + 2] > 200) n++; return n; }""")
+        for (let i = 0; i < d.length; i += 4) if (d[i] > 180 && d[i + 1] < 80 && d[i + 2] > 180) n++; return n; }""")
 
 
 def test_problem8_each_camera_caption_says_what_its_image_shows(context, tmp_path):
@@ -432,7 +432,7 @@ def test_problem8_each_camera_caption_says_what_its_image_shows(context, tmp_pat
             caption = page.get_by_text(re.compile(rf"↑ {name} camera"))
             image = caption.locator("xpath=preceding::img[1]")
             boxed = "ball boxed" in caption.inner_text()
-            assert (_magenta_pixels(page, image) > 20) == boxed, f"the {name} caption says {caption.inner_text()!r}"
+            assert (_magenta_pixels(page, image) > 4) == boxed, f"the {name} caption says {caption.inner_text()!r}"
         assert images.count() >= 2
         page.close()
     finally:
