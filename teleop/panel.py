@@ -6,7 +6,8 @@ so what works in a script works in the browser. viser callbacks only enqueue com
 (:mod:`teleop.panel_gui`); :meth:`Panel.run`, on the main thread, is the control loop that owns
 the robot: it drains the queue, ticks the session at the chosen speed and refreshes the views.
 Every directive is in the journal before it is acknowledged, so killing the server loses none,
-and the next start offers to resume.
+and the next start offers to resume. The server lets in only requests with the start's token and
+WebSockets from its own origin (:mod:`teleop.panel_gate`); it prints the address to open.
 """
 
 from __future__ import annotations
