@@ -51,7 +51,7 @@ def _read(page) -> tuple[str, dict, str]:
 def _press(page, key: str, state: str) -> None:
     """Press a state's key and wait until the page shows that state (a person looks before pressing again)."""
     page.keyboard.press(key)
-    page.locator(f'svg[data-active="{state}"]').wait_for(timeout=5_000)
+    page.locator(f'svg[data-active="{state}"]').wait_for(timeout=30_000)
 
 
 def _episode(page, start: int, *, testing: bool, limit_s: float, counts: dict) -> dict:
@@ -59,7 +59,8 @@ def _episode(page, start: int, *, testing: bool, limit_s: float, counts: dict) -
         page.keyboard.press("T")
         page.locator('svg[data-mode="testing"]').wait_for()
     counts["episodes"] += 1
-    page.get_by_role("button", name=str(start), exact=True).click()  # reset to that start pose
+    # reset to that start pose; no wait for the software-rendered page to be still, which it seldom is
+    page.get_by_role("button", name=str(start), exact=True).click(force=True)
     page.get_by_text(re.compile(rf"episode {counts['episodes']} ")).first.wait_for()
     demo, t0, disagree_since = ForwardLRDemonstrator(stop_turning_within_px=TURN_UNTIL_PX), time.monotonic(), None
     while time.monotonic() - t0 < limit_s:
