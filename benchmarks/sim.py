@@ -25,7 +25,7 @@ import time
 from typing import Callable
 
 import numpy as np
-import pybullet as p
+from humanoid._pybullet import pybullet as p
 from tqdm import tqdm
 
 from hfa.world import Motion

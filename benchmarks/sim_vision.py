@@ -16,7 +16,7 @@ import math
 import statistics
 import time
 
-import pybullet as p
+from humanoid._pybullet import pybullet as p
 from tqdm import tqdm
 
 from hfa.world import Motion
