@@ -3,7 +3,8 @@
 States sit on a circle (``start`` on top); an arrow is drawn for every transition the examples
 teach, labelled with how many examples teach it; each state shows its example count (the
 training set of its classifier); the active state is filled. Below, the leaf probabilities behind
-the current decision as bars. Plain SVG in an HTML element: nothing to load in the browser.
+the current decision as bars, in room kept for every state, so the panel below does not move
+when the classifiers are fitted. Plain SVG in an HTML element: nothing to load in the browser.
 """
 
 from __future__ import annotations
@@ -52,7 +53,7 @@ def diagram_svg(states: tuple[str, ...], current: str, examples: Iterable, distr
     per_state = Counter(e.state for e in examples)
     taught = Counter((e.state, e.next_state) for e in examples if e.state != e.next_state)
     at = _layout(states)
-    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT + 16 * len(distribution) + 8}" '
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT + 16 * len(states) + 8}" '
              f'font-family="sans-serif" data-active="{escape(current)}" data-mode="{escape(mode)}">',
              f'<defs><marker id="hfa-arrow" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="6" markerHeight="6" '
              f'orient="auto-start-reverse"><path d="M0,0 L10,5 L0,10 z" fill="{EDGE}"/></marker></defs>',
