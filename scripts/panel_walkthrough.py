@@ -54,13 +54,22 @@ def _press(page, key: str, state: str) -> None:
     page.locator(f'svg[data-active="{state}"]').wait_for(timeout=30_000)
 
 
+def _click(button) -> None:
+    """Click; if the software-rendered page is never still enough for Playwright, click without waiting for it."""
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
+    try:
+        button.click(timeout=15_000)
+    except PlaywrightTimeout:
+        button.click(force=True)
+
+
 def _episode(page, start: int, *, testing: bool, limit_s: float, counts: dict) -> dict:
     if testing and page.locator('svg[data-mode="training"]').count():
         page.keyboard.press("T")
         page.locator('svg[data-mode="testing"]').wait_for()
     counts["episodes"] += 1
-    # reset to that start pose; no wait for the software-rendered page to be still, which it seldom is
-    page.get_by_role("button", name=str(start), exact=True).click(force=True)
+    _click(page.get_by_role("button", name=str(start), exact=True))  # reset to that start pose
     page.get_by_text(re.compile(rf"episode {counts['episodes']} ")).first.wait_for()
     demo, t0, disagree_since = ForwardLRDemonstrator(stop_turning_within_px=TURN_UNTIL_PX), time.monotonic(), None
     while time.monotonic() - t0 < limit_s:
