@@ -114,6 +114,7 @@ def main(*, library: str, port: int, limit_s: float, world: str, trials: int) ->
             page.locator("svg[data-active]").wait_for()
             page.get_by_role("button", name="left (1)", exact=True).wait_for()
             usable_s = time.monotonic() - t_command
+            print(json.dumps({"address_printed_s": round(printed_s, 1), "first_usable_page_s": round(usable_s, 1)}), file=sys.stderr)
             counts, episodes, t0 = {"directives": 0, "corrections": 0, "episodes": 0}, [], time.monotonic()
             for testing in (False, True):
                 for start in (1, 2, 3):
