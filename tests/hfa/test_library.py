@@ -264,7 +264,7 @@ BAD = {
     "empty": (lambda text, doc: "", ["not a valid JSON document"]),
     "top level list": (lambda text, doc: "[]", ["top level must be an object"]),
     "future version": (lambda text, doc: json.dumps(_set(doc, ("format_version",), 2)), ["format_version", "version 1", "says 2"]),
-    "no version": (lambda text, doc: json.dumps({"automata": {}}), ["format_version", "None"]),
+    "no version": (lambda text, doc: json.dumps({"automata": {}}), ["format_version", "has no format_version"]),
     "boolean version": (lambda text, doc: json.dumps(_set(doc, ("format_version",), True)), ["format_version", "says True"]),
     "float version": (lambda text, doc: json.dumps(_set(doc, ("format_version",), 1.0)), ["format_version", "says 1.0"]),
     "unknown top key": (lambda text, doc: json.dumps({**doc, "extra": 1}), ["unknown top-level keys ['extra']"]),

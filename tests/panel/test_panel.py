@@ -24,7 +24,7 @@ CHROMIUM = Path("/usr/bin/chromium")
 ROOT = Path(__file__).resolve().parents[2]
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
         "--disable-sync", "--no-first-run"]
-WAIT_MS = 60_000
+WAIT_MS = 120_000  # a software-rendered page on 2 shared cores can take a minute to answer
 
 pytestmark = pytest.mark.skipif(not CHROMIUM.exists(), reason="needs the distribution's chromium at /usr/bin/chromium")
 
