@@ -12,7 +12,7 @@ import contextlib
 import math
 from dataclasses import dataclass
 
-import pybullet as p
+from humanoid._pybullet import pybullet as p
 
 from hfa.toy import START_POSES as TOY_START_POSES
 

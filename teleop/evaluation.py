@@ -31,6 +31,12 @@ STOP_BAND_M = (0.15, 0.40)
 HOLD_S = 2.0
 """Goal ``stop``: standing still this long ends the run."""
 
+
+def reach_success(outcome: Mapping[str, Any]) -> bool:
+    """Success of a reach run, from :func:`teleop.worlds.outcome`: reached without falling."""
+    return bool(outcome["reached"]) and not outcome["fell"]
+
+
 def active_leaf(behavior: Behavior) -> Behavior:
     """The atomic behaviour running at the bottom of a hierarchy."""
     while isinstance(behavior, Automaton):
@@ -58,7 +64,7 @@ def run_episode(automaton: Automaton, world, *, time_limit_s: float, goal: str =
     automaton.stop(world)
     out = {**worlds.outcome(world), "time_s": round(world.time_s, 3)}
     if goal == "reach":
-        out["success"] = out["reached"] and not out["fell"]
+        out["success"] = reach_success(out)
     else:
         low, high = stop_band_m
         out["success"] = still_s >= hold_s - 1e-9 and not out["fell"] and out["final_distance_m"] is not None and low < out["final_distance_m"] < high

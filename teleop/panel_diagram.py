@@ -3,7 +3,8 @@
 States sit on a circle (``start`` on top); an arrow is drawn for every transition the examples
 teach, labelled with how many examples teach it; each state shows its example count (the
 training set of its classifier); the active state is filled. Below, the leaf probabilities behind
-the current decision as bars. Plain SVG in an HTML element: nothing to load in the browser.
+the current decision as bars, in room kept for every state, so the panel below does not move
+when the classifiers are fitted. Plain SVG in an HTML element: nothing to load in the browser.
 """
 
 from __future__ import annotations
@@ -12,6 +13,8 @@ import math
 from collections import Counter
 from html import escape
 from typing import Iterable, Mapping
+
+from hfa.learners.transition import SHARED
 
 WIDTH, HEIGHT, RADIUS_PX = 300, 230, 26
 ACTIVE, IDLE, EDGE = "#f59f00", "#e7f5ff", "#495057"
@@ -50,7 +53,7 @@ def diagram_svg(states: tuple[str, ...], current: str, examples: Iterable, distr
     per_state = Counter(e.state for e in examples)
     taught = Counter((e.state, e.next_state) for e in examples if e.state != e.next_state)
     at = _layout(states)
-    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT + 16 * len(distribution) + 8}" '
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT + 16 * len(states) + 8}" '
              f'font-family="sans-serif" data-active="{escape(current)}" data-mode="{escape(mode)}">',
              f'<defs><marker id="hfa-arrow" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="6" markerHeight="6" '
              f'orient="auto-start-reverse"><path d="M0,0 L10,5 L0,10 z" fill="{EDGE}"/></marker></defs>',
@@ -74,3 +77,43 @@ def diagram_svg(states: tuple[str, ...], current: str, examples: Iterable, distr
         y += 16
     parts.append("</svg>")
     return "".join(parts)
+
+
+def tree_markdown(automaton, state: str) -> str:
+    """The learned tree of ``state`` as rules: feature thresholds, leaf probabilities, and the examples in each leaf."""
+    if not automaton.fitted:
+        return f"**{escape(state)}**: no tree yet. Switch to test (T) to fit the classifiers from the examples."
+    learner = automaton.learner
+    key = SHARED if learner.stateless else state
+    tree = learner.trees_.get(key)
+    if tree is None:
+        return f"**{escape(state)}**: no examples start here, so the automaton stays in it."
+    encoder, columns = learner.encoder_, learner.encoder_.column_names
+    examples = [e for e in automaton.examples if learner.stateless or e.state == state]
+    per_leaf: dict[int, list] = {}
+    for e in examples:
+        per_leaf.setdefault(tree.leaf(encoder.encode(e.features)), []).append(e)
+    lines = [f"**Tree of {escape(state)}**" + (" (stateless: one tree for every state)" if learner.stateless else "")
+             + f": {len(examples)} examples"]
+
+    def walk(node: int, depth: int) -> None:
+        pad = "&nbsp;" * (4 * depth)
+        if tree.left_[node] == -1:
+            probs = ", ".join(f"{escape(c)} {p:.2f}" for c, p in sorted(zip(tree.classes_, tree.proba_[node]), key=lambda cp: -cp[1]) if p > 0)
+            held = per_leaf.get(node, [])
+            times = ", ".join(f"t={e.time_s:.1f}" for e in held[:4]) + (" …" if len(held) > 4 else "")
+            lines.append(f"{pad}→ **{probs}** ({len(held)} examples{': ' + times if held else ''})")
+            return
+        column, threshold = columns[tree.feature_[node]], tree.threshold_[node]
+        if "==" in column:  # a one-hot column of a categorical feature: split 0 (not that value) from 1
+            feature, value = (escape(part) for part in column.split("==", 1))
+            low, high = f"{feature} is not {value}", f"{feature} is {value}"
+        else:
+            low, high = f"{escape(column)} ≤ {threshold:.3g}", f"{escape(column)} > {threshold:.3g}"
+        lines.append(f"{pad}if {low}:")
+        walk(tree.left_[node], depth + 1)
+        lines.append(f"{pad}if {high}:")
+        walk(tree.right_[node], depth + 1)
+
+    walk(0, 0)
+    return "\n\n".join(lines)

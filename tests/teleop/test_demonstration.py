@@ -69,7 +69,7 @@ def _write(tmp_path, doc):
 
 
 @pytest.mark.parametrize("edit, message", [
-    (lambda d: d.update(format_version=2), r"format/format_version: this toolkit reads 'hfa-demo' version 1, the file says 'hfa-demo' version 2"),
+    (lambda d: d.update(format_version=2), r"format/format_version: this toolkit reads 'hfa-demo' version 1, the file has format 'hfa-demo', format_version 2"),
     (lambda d: d["world"].update(id="mars/Rover-v0"), r"unknown world id 'mars/Rover-v0'; known: \[.*'hfa/Toy-v0'"),
     (lambda d: d.update(world={"kind": "mars"}), r"world.kind: must be one of \['toy', 'humanoid'\] \(files older than world ids\), got 'mars'"),
     (lambda d: d["world"]["params"].update(tick_s=-1), r"hfa/Toy-v0: world.params.tick_s: .*-1.0 is outside \[0.001, 1.0\]"),
