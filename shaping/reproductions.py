@@ -9,8 +9,6 @@ seed ``seed + i``). ``scale`` multiplies every cycle count (1 = the defaults doc
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import statistics
 import sys
@@ -20,99 +18,22 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from hfa.files import save_figure, write_atomic
 from hfa.runner import run_trials
+from shaping.experiments.settings import ARCH_PARAMS, LCS_PARAMS
+from shaping.experiments.report import (cycles as _cycles, mean_curve, mean_sd as _mean_sd, plot_curves,
+                                         save_results, windowed, write_table)
 from shaping.architectures import (Architecture, StimulusResponseLCS, distributed_input, monolithic, three_level_switch,
                                   two_level_switch)
 from shaping.chase import ChaseTask, RPChase
+from shaping.experiments import ch6
 from shaping.policies import SteadyStateMonitor, holistic, modular
 from shaping.sessions import Session
 from shaping.trainers import ChaseEscapeTrainer, ChaseFeedEscapeTrainer, ChaseTrainer, SearchTrainer
 from shaping.worlds import ChaseEscapeWorld, ChaseFeedEscapeWorld, ChaseWorld, SearchWorld
 
-LCS_PARAMS = {"effector_fraction": 1.0, "match_effector_messages": False, "life_tax": 0.0005}
-"""ClassifierSystem settings of every architecture in these experiments, the same for all (see
-docs/shaping-reproduction.md): the notes' p_# = 0.33 (the ClassifierSystem default); a life tax of
-0.0005, not the notes' 0.005 (the book's value is lost, "a small percentage", L86): with covering
-off in a frozen test, a test is only as good as the population's coverage at the freeze, and the
-higher tax makes the weakest classifiers those of situations not met for a few hundred cycles, so
-covers and GA offspring keep overwriting them; no internal classifiers, as S-R tasks need no
-internal messages (L290); and rules that read their input only, not last cycle's effector message
-(the switch architecture's rule lengths, L846 note 5, leave no room for tagging actions)."""
-ARCH_PARAMS = {"lcs_params": LCS_PARAMS, "stimulus_response": True}
-"""Every module is a stimulus-response LCS: no classifier posts internal messages (the same rule
-lengths; see shaping.architectures.StimulusResponseLCS)."""
 JUDGE = "intention"
 """Moves are judged against where the objects are when the mouse moves (see shaping.chase.RPChase)."""
 CURVE_WINDOW = 250
-
-
-# ---------------------------------------------------------------------- output
-
-def _fmt(value: Any) -> str:
-    if value is None:
-        return "–"
-    if isinstance(value, float):
-        return f"{value:.3f}"
-    return str(value)
-
-
-def write_table(out_dir: Path, name: str, headers: Sequence[str], rows: Sequence[Sequence[Any]], notes: str = "") -> dict[str, str]:
-    """``name.md`` and ``name.csv`` in ``out_dir``; returns their paths."""
-    md = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
-    md += ["| " + " | ".join(_fmt(v) for v in row) + " |" for row in rows]
-    buf = io.StringIO()
-    writer = csv.writer(buf)
-    writer.writerow(headers)
-    writer.writerows([[("" if v is None else v) for v in row] for row in rows])
-    write_atomic(out_dir / f"{name}.md", "\n".join(md) + ("\n\n" + notes if notes else "") + "\n")
-    write_atomic(out_dir / f"{name}.csv", buf.getvalue())
-    return {"markdown": str(out_dir / f"{name}.md"), "csv": str(out_dir / f"{name}.csv")}
-
-
-def plot_curves(path: Path, curves: Mapping[str, Sequence[float]], *, window: int, title: str,
-                ylabel: str = "P (moving window)") -> str:
-    """Mean learning curves, one line per condition, P per ``window`` cycles (like Fig. 4.3)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for label, curve in curves.items():
-        x = (np.arange(len(curve)) + 1) * window
-        ax.plot(x, curve, label=label)
-    ax.set_xlabel("cycles")
-    ax.set_ylabel(ylabel)
-    ax.set_ylim(0, 1)
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    return str(save_figure(fig, path))
-
-
-def windowed(correct: Sequence[bool], window: int) -> list[float]:
-    """P over consecutive windows of ``window`` cycles (a last partial window is dropped)."""
-    a = np.asarray(correct, dtype=float)
-    n = len(a) // window
-    return a[: n * window].reshape(n, window).mean(axis=1).tolist() if n else []
-
-
-def mean_curve(curves: Sequence[Sequence[float]]) -> list[float]:
-    n = min((len(c) for c in curves), default=0)
-    return np.mean([c[:n] for c in curves], axis=0).tolist() if n else []
-
-
-def _mean_sd(values: Sequence[float | None]) -> tuple[float | None, float | None]:
-    v = [x for x in values if x is not None]
-    if not v:
-        return None, None
-    return statistics.fmean(v), statistics.stdev(v) if len(v) > 1 else 0.0
-
-
-def _cycles(n: int, scale: float) -> int:
-    return max(1, int(round(n * scale)))
 
 
 # ---------------------------------------------------------------------- Chase/Escape (Table 4.5)
@@ -637,14 +558,9 @@ EXPERIMENTS: dict[str, Callable[..., dict[str, Any]]] = {
     "three-level": three_level,
     "table-5.1": table_5_1,
     "head-to-head": head_to_head,
+    **{f"ch6-{name}": ch6.command(name) for name in ch6.COMPARISONS},
 }
 """Experiments run by ``hfa shaping run NAME``."""
-
-
-def save_results(out_dir: Path, figures: Mapping[str, Any]) -> str:
-    path = out_dir / f"{figures['experiment']}.json"
-    write_atomic(path, json.dumps(figures, indent=2, default=float) + "\n")
-    return str(path)
 
 
 def _run(args: Any) -> int:
@@ -664,6 +580,8 @@ def _run(args: Any) -> int:
             for f in (figures["files"], *(v for v in figures["files"].values() if isinstance(v, dict))):
                 if name in f:
                     print(Path(f[name]).read_text())
+        for claim in figures.get("claims", ()):
+            print(f"{'HELD' if claim['held'] else 'FAILED'} ({claim['line']}): {claim['claim']} — {claim['figures']}")
         print(f"written to {out_dir}")
     return 0
 

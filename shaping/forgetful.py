@@ -1,0 +1,188 @@
+"""The forgetful environments of Ch. 6: two objects A and B, a microphone, and transition signals.
+
+:class:`ForgetfulWorld` is Figure 6.1: an empty plane with two static objects about 100 forward
+steps apart (L608), an agent whose two eyes tell A from B (each seen in one of the three 90°
+areas ahead, or not at all, L610, L616), and a one-bit microphone that hears the transition
+signal. Touching an object leaves no trace: nothing outside the agent tells which object comes
+next (L596, L608). :class:`RailWorld` is its 1-D counterpart (Fig. 6.6): the agent moves left or
+right on a rail between A and B, so every move approaches exactly one of them.
+
+The transition signal lasts one cycle and says *when* to change phase, never which phase is next
+(L602, L611):
+
+- ``transitions="external"``: produced at random, independently of what the agent does, on
+  average once every ``1 / signal_rate`` cycles (one every 50, L631, L679);
+- ``transitions="result"``: produced when the agent enters the signal area (the dashed circle of
+  Fig. 6.1, radius ``SIGNAL_RADIUS_PX``) of the object the task needs next (``goal``), which then
+  becomes the other one (L608, L668). The book leaves open what the wrong object's circle does
+  (notes §2.8.3); here it is silent, so the signal keeps Table 6.1's trainer phase.
+
+Both worlds are :class:`hfa.world.World`\\ s, like the Chase worlds: the features ``a_position``,
+``b_position`` and ``microphone``, and the parameterised ``position(target)`` and
+``near(target)`` over the targets ``"A"`` and ``"B"``, so an automaton can be taught the same task
+by demonstration. The trainer's view is :class:`Scene`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+from hfa.features import Feature, boolean, categorical
+from shaping import autonomouse as am
+from shaping.autonomouse import AutonoMouse, Pose
+from shaping.worlds import AutonoMouseWorld, Sensor
+
+OBJECTS_XY = {"A": (170.0, 240.0), "B": (470.0, 240.0)}
+"""A and B, 300 px = 100 forward steps apart (L608), mid-arena."""
+SIGNAL_RADIUS_PX = 45.0
+"""Radius of the signal areas around the objects (15 steps; the book gives none, notes §2.3)."""
+SIGNAL_RATE = 1.0 / 50.0
+"""External signals: chance per cycle (geometric intervals, mean 50 cycles, L679)."""
+TRANSITIONS = ("external", "result")
+_POSITION = tuple(am.POSITION_NAMES.values())
+
+
+@dataclass(frozen=True)
+class Scene:
+    """What the trainer sees: the agent's exact pose and the objects (L442)."""
+
+    agent: Pose
+    objects: Mapping[str, tuple[float, float]]
+
+    def distance(self, target: str) -> float:
+        return am.distance(self.agent.xy, self.objects[target])
+
+
+def other(target: str) -> str:
+    """The other object (phase): A <-> B."""
+    return "B" if target == "A" else "A"
+
+
+class ForgetfulWorld(AutonoMouseWorld):
+    """The 2-D forgetful environment of Figure 6.1.
+
+    Args:
+        transitions: ``"external"`` or ``"result"`` (module docstring).
+        signal_rate: Chance per cycle of an external signal. In (0, 1].
+
+    Attributes:
+        signal: Whether the transition signal sounded during the last tick (what the microphone
+            hears now).
+        goal: The object the result-based task needs next (``"A"`` at reset).
+    """
+
+    SENSORS = (Sensor("a_position", 2, "eyes2"), Sensor("b_position", 2, "eyes2"), Sensor("microphone", 1, "flag"))
+
+    def __init__(self, *, transitions: str = "external", signal_rate: float = SIGNAL_RATE) -> None:
+        if transitions not in TRANSITIONS:
+            raise ValueError(f"{type(self).__name__}: transitions={transitions!r} must be one of {TRANSITIONS}")
+        if isinstance(signal_rate, bool) or not isinstance(signal_rate, (int, float)) or not 0 < signal_rate <= 1:
+            raise ValueError(f"{type(self).__name__}: signal_rate={signal_rate!r} must be a number in (0, 1]")
+        self.transitions = transitions
+        self.signal_rate = float(signal_rate)
+        super().__init__()
+
+    # ------------------------------------------------------------------ hfa world interface
+
+    @property
+    def features(self) -> tuple[Feature, ...]:
+        return (*super().features, categorical("position", _POSITION, parameters=("target",)),
+                boolean("near", parameters=("target",)))
+
+    @property
+    def targets(self) -> tuple[str, ...]:
+        return tuple(OBJECTS_XY)
+
+    def measure(self, name: str, bindings: Mapping[str, str]) -> Any:
+        """``position(target)``: where the eyes see the object; ``near(target)``: inside its signal area."""
+        target = bindings.get("target")
+        if name not in ("position", "near") or target not in OBJECTS_XY:
+            raise KeyError(f"{type(self).__name__} measures position(target) and near(target) for targets "
+                           f"{list(OBJECTS_XY)}, not {name}({dict(bindings)})")
+        if name == "near":
+            return self.near(target)
+        return am.POSITION_NAMES[self.eye_code(target)]
+
+    # ------------------------------------------------------------------ dynamics
+
+    def _place(self, options: dict[str, Any]) -> None:
+        self.signal = False
+        self.goal = "A"
+        self.n_signals = 0
+        super()._place(options)
+
+    def _advance_objects(self) -> None:
+        """The objects stay put; only the transition signal happens (after the agent moved)."""
+        if self.transitions == "external":  # one cycle long, so never two cycles running: each has its rising edge
+            self.signal = bool(self.rng.random() < self.signal_rate) and not self.signal
+        else:
+            self.signal = self.near(self.goal) and not self._was_near_goal
+            if self.signal:
+                self.goal = other(self.goal)
+        self.n_signals += self.signal
+
+    def tick(self) -> None:
+        self._was_near_goal = self.near(self.goal)
+        super().tick()
+
+    def set_goal(self, target: str) -> None:
+        """Restart the result-based task at ``target`` (a new session starts in phase α, L631)."""
+        if target not in OBJECTS_XY:
+            raise ValueError(f"{type(self).__name__}.set_goal: target={target!r} must be one of {list(OBJECTS_XY)}")
+        self.goal = target
+
+    def near(self, target: str, pose: Pose | None = None) -> bool:
+        """Whether the agent is inside ``target``'s signal area."""
+        return am.distance((pose or self.body.pose).xy, OBJECTS_XY[target]) < SIGNAL_RADIUS_PX
+
+    def eye_code(self, target: str) -> int:
+        return am.two_eye_code(am.bearing(self.body.pose, OBJECTS_XY[target]))
+
+    def sensors(self) -> dict[str, int]:
+        return {"a_position": self.eye_code("A"), "b_position": self.eye_code("B"), "microphone": int(self.signal)}
+
+    def geometry(self, pose: Pose | None = None) -> Scene:
+        return Scene(pose or self.body.pose, OBJECTS_XY)
+
+
+class RailMouse(AutonoMouse):
+    """The AutonoMouse on the rail of Fig. 6.6: it always faces B and moves by its wheels' mean
+    travel; the rail ends at A and B. ``moved`` is the commanded move (the ideal kinematics the
+    trainer judges, L474), ``advance`` stops at the ends."""
+
+    def moved(self, pose: Pose | None = None) -> Pose:
+        pose = self.pose if pose is None else pose
+        left, right = self.wheels(self.command)
+        return Pose(pose.x_px + (left + right) / 2.0 * am.STEP_PX, pose.y_px, 0.0)
+
+    def advance(self) -> None:
+        x = min(max(self.moved().x_px, OBJECTS_XY["A"][0]), OBJECTS_XY["B"][0])
+        self.pose = Pose(x, self.pose.y_px, 0.0)
+
+
+class RailWorld(ForgetfulWorld):
+    """The 1-D counterpart of Figure 6.1 (Fig. 6.6): the same sensors, signals and motor code on a
+    rail from A to B. The agent faces B, so B is seen ahead and A behind (not seen) except at A;
+    a move toward one object is a move away from the other: no ambiguous situation (L695)."""
+
+    def __init__(self, *, transitions: str = "external", signal_rate: float = SIGNAL_RATE) -> None:
+        super().__init__(transitions=transitions, signal_rate=signal_rate)
+        self.body = RailMouse(self.body.pose, wheels=self._wheels, motions=self.MOTIONS)
+        self.reset(seed=0)
+
+    def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None) -> None:
+        """A seeded start at a random point of the rail; ``options["pose"] = (x, y, heading)`` is
+        projected onto the rail."""
+        options = dict(options or {})
+        pose = options.pop("pose", None)
+        super().reset(seed=seed, options=options)
+        if pose is not None:
+            x = float(pose[0])
+        else:
+            x = float(self.rng.uniform(OBJECTS_XY["A"][0], OBJECTS_XY["B"][0]))
+        self.body.pose = Pose(min(max(x, OBJECTS_XY["A"][0]), OBJECTS_XY["B"][0]), OBJECTS_XY["A"][1], 0.0)
+
+    def stands_still(self, command: int | None) -> bool:
+        left, right = self._wheels(command)
+        return left + right == 0
