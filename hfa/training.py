@@ -8,7 +8,7 @@ returns to training.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Mapping
 
 from hfa.automaton import Automaton
 from hfa.errors import Error
@@ -17,18 +17,26 @@ from hfa.world import World
 
 
 class Trainer:
-    """Drive one top-level automaton in a world, in training or testing mode."""
+    """Drive one top-level automaton in a world, in training or testing mode.
 
-    def __init__(self, automaton: Automaton, world: World) -> None:
+    ``bindings`` binds the automaton's parameters to targets while it is trained (a parameterised
+    ``approach(target)`` is taught bound to one target, then used bound to any).
+    """
+
+    def __init__(self, automaton: Automaton, world: World, *, bindings: Mapping[str, str] | None = None) -> None:
         self.automaton = automaton
         self.world = world
+        self.bindings = dict(bindings or {})
         self.mode = "training"
-        automaton.start(world)
+        automaton.start(world, self.bindings)
 
-    def restart(self) -> None:
-        """Restart the automaton in its start state (after the world was reset)."""
+    def restart(self, *, bindings: Mapping[str, str] | None = None) -> None:
+        """Restart the automaton in its start state (after the world was reset), optionally with
+        new ``bindings``."""
+        if bindings is not None:
+            self.bindings = dict(bindings)
         self.automaton.stop(self.world)
-        self.automaton.start(self.world)
+        self.automaton.start(self.world, self.bindings)
 
     def direct(self, state: str) -> list[Example]:
         """The demonstrator asks for ``state``: store examples and switch to it."""

@@ -28,7 +28,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Mapping
 
+from hfa.behaviors.atomic import register_atomic
+from hfa.behaviors.base import Behavior
 from hfa.features import Feature, boolean, categorical
+from hfa.world import Motion
 from shaping import autonomouse as am
 from shaping.autonomouse import AutonoMouse, Pose
 from shaping.worlds import AutonoMouseWorld, Sensor
@@ -144,6 +147,24 @@ class ForgetfulWorld(AutonoMouseWorld):
 
     def geometry(self, pose: Pose | None = None) -> Scene:
         return Scene(pose or self.body.pose, OBJECTS_XY)
+
+
+@register_atomic
+class BackUp(Behavior):
+    """Both wheels one step back (motor code 0000, Fig. 4.2): an atomic behaviour of AutonoMouse
+    bodies, which the toolkit's four locomotion commands lack. An object behind is approached at
+    once by backing up, as the LCS's approach rules learn to (L610)."""
+
+    name = "back_up"
+
+    def on_start(self, world: ForgetfulWorld) -> None:
+        world.body.drive(am.BACKWARD)
+
+    def on_pulse(self, world: ForgetfulWorld) -> None:
+        world.body.drive(am.BACKWARD)
+
+    def on_stop(self, world: ForgetfulWorld) -> None:
+        world.body.locomote(Motion.STOP)
 
 
 class RailMouse(AutonoMouse):

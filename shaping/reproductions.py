@@ -25,7 +25,7 @@ from shaping.experiments.report import (cycles as _cycles, mean_curve, mean_sd a
 from shaping.architectures import (Architecture, StimulusResponseLCS, distributed_input, monolithic, three_level_switch,
                                   two_level_switch)
 from shaping.chase import ChaseTask, RPChase
-from shaping.experiments import ch6
+from shaping.experiments import ch6, sequential
 from shaping.policies import SteadyStateMonitor, holistic, modular
 from shaping.sessions import Session
 from shaping.trainers import ChaseEscapeTrainer, ChaseFeedEscapeTrainer, ChaseTrainer, SearchTrainer
@@ -559,6 +559,7 @@ EXPERIMENTS: dict[str, Callable[..., dict[str, Any]]] = {
     "table-5.1": table_5_1,
     "head-to-head": head_to_head,
     **{f"ch6-{name}": ch6.command(name) for name in ch6.COMPARISONS},
+    "head-to-head-sequential": sequential.head_to_head_sequential,
 }
 """Experiments run by ``hfa shaping run NAME``."""
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 import copy
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 from scipy.stats import mannwhitneyu
@@ -134,36 +134,59 @@ def coordinator_session(controller: StateWordController, world: ForgetfulWorld, 
     return transitions, verdicts
 
 
-def test_session(controller: StateWordController, world: ForgetfulWorld, scorer: RigidRP, cycles: int, *,
-                 advisor: bool = False) -> dict[str, Any]:
-    """Learning off (L619). The reinforcement sensor is clamped to 1 (L673) or, with ``advisor``,
-    reads the scorer's verdicts (the trainer as advisor, L673-L676). Returns P for α, β,
-    Maintain and Switch, the colour shown, and the coordinator's choices as inspected."""
-    controller.restart()
+@dataclass(frozen=True)
+class Step:
+    """What a tested agent did in one cycle: the command, the phase it acted in and the one before
+    (its state word, or an automaton's state), the transition bit it read, its colour."""
+
+    command: int | None
+    previous: str
+    phase: str
+    transition: int
+    colour: int | None = None
+
+
+def judged_test(world: ForgetfulWorld, scorer: RigidRP, cycles: int, act: Callable[[Mapping[str, int], bool], Step],
+                *, colour: bool = False) -> dict[str, Any]:
+    """The test session's scoring, the same for every agent: ``act(sensors, last_verdict)`` drives
+    one cycle, ``scorer`` judges it from behaviour. Returns P for α (cycles acted in phase α), β,
+    Maintain (after no signal) and Switch (after a signal), the colour shown, and how often the
+    agent's own phase was kept / flipped as it should be (inspected, not the book's measure)."""
     scorer.reset("A")
     world.set_goal("A")
     counts = {k: [0, 0] for k in ("alpha", "beta", "maintain", "switch", "colour", "coordinator_maintain",
                                   "coordinator_switch")}
     last = True
     for _ in range(cycles):
-        decision = controller.act(world.sensors(), reinforcement_bit=int(last) if advisor else 1)
-        move = world.execute(decision.command)
-        correct = scorer.judge_cycle(bool(decision.transition), move)
-        controller.learn({})
-        last = correct
-        target = PHASES[decision.state_word]
-        task = TASKS[decision.transition]
-        wrote = decision.state_word != decision.previous
-        for key, ok in ((decision.executed, approaches(move, target)), (task, correct),
-                        (f"coordinator_{task}", wrote == bool(decision.transition)),
-                        ("colour", decision.colour == COLOURS[target])):
+        step = act(world.sensors(), last)
+        move = world.execute(step.command)
+        last = scorer.judge_cycle(bool(step.transition), move)
+        task = TASKS[step.transition]
+        for key, ok in ((("alpha", "beta")[PHASES.index(step.phase)], approaches(move, step.phase)), (task, last),
+                        (f"coordinator_{task}", (step.phase != step.previous) == bool(step.transition)),
+                        ("colour", step.colour == COLOURS[step.phase])):
             counts[key][0] += ok
             counts[key][1] += 1
     out = {k: (c / n if n else None) for k, (c, n) in counts.items()}
-    if not controller.colour:
+    if not colour:
         out["colour"] = None
     out["n_switch"] = counts["switch"][1]
     return out
+
+
+def test_session(controller: StateWordController, world: ForgetfulWorld, scorer: RigidRP, cycles: int, *,
+                 advisor: bool = False) -> dict[str, Any]:
+    """Learning off (L619), judged by :func:`judged_test`. The reinforcement sensor is clamped to
+    1 (L673) or, with ``advisor``, reads the scorer's verdicts (the trainer as advisor, L673-L676)."""
+    controller.restart()
+
+    def act(sensors: Mapping[str, int], last: bool) -> Step:
+        decision = controller.act(sensors, reinforcement_bit=int(last) if advisor else 1)
+        controller.learn({})
+        return Step(decision.command, PHASES[decision.previous], PHASES[decision.state_word], decision.transition,
+                    decision.colour)
+
+    return judged_test(world, scorer, cycles, act, colour=controller.colour)
 
 
 def cumulative(flags: Sequence[bool], mask: Sequence[bool], points: int = CURVE_POINTS) -> list[float | None]:
@@ -304,8 +327,9 @@ def _claims(name: str, results: Mapping[str, Any], p: Mapping[tuple[str, str, st
     if name == "exp1":
         out.append(claim("Maintain is learned better than Switch", "L679", (m("exp1", "maintain") or 0) > (m("exp1", "switch") or 0),
                          f"maintain {m('exp1', 'maintain'):.3f}, switch {m('exp1', 'switch'):.3f}"))
-        out.append(claim("the rigid RP (external signals, no reinforcement sensor) cannot be learned", "L662",
-                         better("exp1", "rigid", "switch", True) and better("exp1", "rigid", "maintain", True),
+        out.append(claim("the rigid RP (external signals, no reinforcement sensor) cannot be learned: no trial's "
+                         "coordinator implements the task, and its Maintain is significantly lower", "L662",
+                         results["rigid"]["perfect_policy_trials"] == 0 and better("exp1", "rigid", "maintain", True),
                          f"{text('exp1', 'rigid', 'maintain')}; {text('exp1', 'rigid', 'switch')}; coordinators implementing "
                          f"the task: rigid {results['rigid']['perfect_policy_trials']}, flexible "
                          f"{results['exp1']['perfect_policy_trials']} of {len(results['exp1']['values']['switch'])}"))
