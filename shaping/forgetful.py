@@ -185,7 +185,9 @@ class RailMouse(AutonoMouse):
 class RailWorld(ForgetfulWorld):
     """The 1-D counterpart of Figure 6.1 (Fig. 6.6): the same sensors, signals and motor code on a
     rail from A to B. The agent faces B, so B is seen ahead and A behind (not seen) except at A;
-    a move toward one object is a move away from the other: no ambiguous situation (L695)."""
+    a move toward one object is a move away from the other, so no move is ambiguous as a curved
+    approach is in 2-D (Fig. 6.4, L695); inside a signal area, where the object counts as reached,
+    a move toward the other object is seen as either phase, in both worlds."""
 
     def __init__(self, *, transitions: str = "external", signal_rate: float = SIGNAL_RATE) -> None:
         super().__init__(transitions=transitions, signal_rate=signal_rate)

@@ -307,6 +307,10 @@ def _direction(a: float | None, b: float | None) -> str:
     return ">" if a > b else "<" if a < b else "="
 
 
+def _num(value: float | None, digits: int = 3) -> str:
+    return "–" if value is None else f"{value:.{digits}f}"
+
+
 def _claims(name: str, results: Mapping[str, Any], p: Mapping[tuple[str, str, str], float | None]) -> list[dict[str, Any]]:
     """The book's qualitative claims this experiment tests, each held or failed with its figures."""
     def m(condition: str, task: str) -> float | None:
@@ -321,12 +325,12 @@ def _claims(name: str, results: Mapping[str, Any], p: Mapping[tuple[str, str, st
 
     def text(a: str, b: str, task: str) -> str:
         pv = p.get((a, b, task))
-        return f"{task} {a} {m(a, task):.3f} vs {b} {m(b, task):.3f}, p = {'–' if pv is None else f'{pv:.4f}'}"
+        return f"{task} {a} {_num(m(a, task))} vs {b} {_num(m(b, task))}, p = {_num(pv, 4)}"
 
     out = []
     if name == "exp1":
         out.append(claim("Maintain is learned better than Switch", "L679", (m("exp1", "maintain") or 0) > (m("exp1", "switch") or 0),
-                         f"maintain {m('exp1', 'maintain'):.3f}, switch {m('exp1', 'switch'):.3f}"))
+                         f"maintain {_num(m('exp1', 'maintain'))}, switch {_num(m('exp1', 'switch'))}"))
         out.append(claim("the rigid RP (external signals, no reinforcement sensor) cannot be learned: no trial's "
                          "coordinator implements the task, and its Maintain is significantly lower", "L662",
                          results["rigid"]["perfect_policy_trials"] == 0 and better("exp1", "rigid", "maintain", True),
@@ -345,7 +349,7 @@ def _claims(name: str, results: Mapping[str, Any], p: Mapping[tuple[str, str, st
         control = COMPARISONS[name][0]
         out.append(claim("in the 1-D environment the coordination is almost perfect", "L699",
                          min(rail["maintain"]["mean"] or 0, rail["switch"]["mean"] or 0) >= NEARLY_PERFECT,
-                         f"1-D test maintain {rail['maintain']['mean']:.3f}, switch {rail['switch']['mean']:.3f} "
+                         f"1-D test maintain {_num(rail['maintain']['mean'])}, switch {_num(rail['switch']['mean'])} "
                          f"(threshold {NEARLY_PERFECT})"))
         out.append(claim("transfer of the coordinator raises the switch performance", "L706" if name == "exp3" else "L721",
                          better(name, control, "switch", True), text(name, control, "switch")))

@@ -10,7 +10,8 @@ from shaping.architectures import three_level_switch
 from shaping.reproductions import (CFE_BASIC, CHASE_FIELDS, EXPERIMENTS, HOLISTIC_VARIANTS, THREE_LEVEL_CONDITIONS,
                                    PredatorFreeWorld, cfe_architecture, cfe_modular, cfe_session, chase_escape_trial)
 
-SCALES = {"table-4.2": 0.05, "ics": 0.02, "table-4.5": 0.02, "cfe": 0.01, "three-level": 0.02, "holistic": 0.02, "table-5.1": 0.02, "head-to-head": 0.1}
+SCALES = {"table-4.2": 0.05, "ics": 0.02, "table-4.5": 0.02, "cfe": 0.01, "three-level": 0.02, "holistic": 0.02, "table-5.1": 0.02, "head-to-head": 0.1,
+          **{f"ch6-exp{i}": 0.02 for i in range(1, 7)}, "head-to-head-sequential": 0.02}
 
 
 @pytest.mark.parametrize("name", sorted(EXPERIMENTS))
