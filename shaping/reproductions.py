@@ -25,11 +25,11 @@ from shaping.experiments.report import (cycles as _cycles, mean_curve, mean_sd a
 from shaping.architectures import (Architecture, StimulusResponseLCS, distributed_input, monolithic, three_level_switch,
                                   two_level_switch)
 from shaping.chase import ChaseTask, RPChase
-from shaping.experiments import ch6, sequential
+from shaping.experiments import ch6, head_to_head, sequential
 from shaping.policies import SteadyStateMonitor, holistic, modular
 from shaping.sessions import Session
-from shaping.trainers import ChaseEscapeTrainer, ChaseFeedEscapeTrainer, ChaseTrainer, SearchTrainer
-from shaping.worlds import ChaseEscapeWorld, ChaseFeedEscapeWorld, ChaseWorld, SearchWorld
+from shaping.trainers import ChaseEscapeTrainer, ChaseFeedEscapeTrainer, SearchTrainer
+from shaping.worlds import ChaseEscapeWorld, ChaseFeedEscapeWorld, SearchWorld
 
 JUDGE = "intention"
 """Moves are judged against where the objects are when the mouse moves (see shaping.chase.RPChase)."""
@@ -475,80 +475,6 @@ def table_4_2(*, runs: int = 20, seed: int = 0, scale: float = 1.0, out_dir: Pat
     return figures
 
 
-# ---------------------------------------------------------------------- head to head: demonstration vs shaping
-
-DEMONSTRATED_EPISODES = 4
-EPISODE_CYCLES = 150
-
-
-def chase_demonstrator(current: str, features: Mapping[str, Any]) -> str:
-    """A scripted demonstrator for Chase: go for the light where the eyes see it; when it is
-    behind, keep turning the way the mouse already turns (left by default)."""
-    seen = features["light_position"]
-    if seen == "ahead":
-        return "forward"
-    if seen in ("left", "right"):
-        return seen
-    return current if current in ("left", "right") else "left"
-
-
-def _judged_test(world: ChaseWorld, drive: Callable[[], int | None], cycles: int) -> float:
-    program = ChaseTrainer(judge=JUDGE)
-    return float(np.mean([program.judge_move(world.execute(drive())).correct for _ in range(cycles)]))
-
-
-def head_to_head_trial(seed: int, *, lcs_cycles: int, test_cycles: int, episodes: int, episode_cycles: int) -> dict[str, Any]:
-    """Chase taught by demonstration to an automaton vs learned by the LCS from the trainer."""
-    from hfa.automaton import Automaton
-    from hfa.behaviors.atomic import TurnLeft, TurnRight, WalkForward
-    from hfa.training import Trainer
-
-    world = ChaseWorld()
-    auto = Automaton("chase", {"forward": WalkForward(), "left": TurnLeft(), "right": TurnRight()}, world.features)
-    teacher = Trainer(auto, world)
-    for episode in range(episodes):
-        world.reset(seed=seed * 1000 + episode)
-        teacher.restart()
-        for _ in range(episode_cycles):
-            want = chase_demonstrator(auto.current, world.observe())
-            if want != auto.current:
-                teacher.direct(want)
-            teacher.step()
-    auto.fit()
-    world.reset(seed=seed * 1000 + 999)
-    auto.start(world)
-
-    def automaton_drives() -> int | None:
-        auto.pulse(world)
-        return world.body.command
-
-    automaton_p = _judged_test(world, automaton_drives, test_cycles)
-    arch = Architecture(monolithic(["light_position"]), sensors=world.sensor_widths, motor_bits=world.motor_bits,
-                        n_classifiers=300, random_state=seed, **ARCH_PARAMS)
-    session = Session(ChaseWorld, ChaseTrainer(judge=JUDGE), arch, seed=seed).train(holistic(arch, lcs_cycles))
-    lcs_p = session.test(test_cycles).performance()["global"]
-    return {"automaton": automaton_p, "n_examples": len(auto.examples), "demonstrated_cycles": episodes * episode_cycles,
-            "lcs": lcs_p, "lcs_cycles": lcs_cycles}
-
-
-def head_to_head(*, runs: int = 5, seed: int = 0, scale: float = 1.0, out_dir: Path, progress: bool = True,
-                 n_jobs: int = -1) -> dict[str, Any]:
-    """The Chase task taught by demonstration (hfa) and shaped by reinforcement (LCS), both scored by RP-Chase."""
-    trials = run_trials(head_to_head_trial, runs, seed=seed, n_jobs=n_jobs, progress=progress, description="head to head",
-                        lcs_cycles=_cycles(1000, scale), test_cycles=_cycles(1000, scale), episodes=DEMONSTRATED_EPISODES,
-                        episode_cycles=_cycles(EPISODE_CYCLES, scale))
-    auto_m, auto_s = _mean_sd([t["automaton"] for t in trials])
-    lcs_m, lcs_s = _mean_sd([t["lcs"] for t in trials])
-    rows = [["automaton taught by demonstration", auto_m, auto_s, f"{trials[0]['demonstrated_cycles']} demonstrated cycles, "
-             f"{statistics.fmean(t['n_examples'] for t in trials):.1f} examples"],
-            ["LCS shaped by RP-Chase", lcs_m, lcs_s, f"{trials[0]['lcs_cycles']} reinforced cycles"]]
-    files = write_table(out_dir, "head-to-head", ["learner", "P (RP-Chase, test)", "sd", "teaching effort"], rows,
-                        f"Chase world, mean over {runs} runs; test sessions of {_cycles(1000, scale)} cycles.")
-    return {"experiment": "head-to-head", "runs": runs, "seed": seed, "scale": scale,
-            "results": {"automaton": {"mean": auto_m, "sd": auto_s}, "lcs": {"mean": lcs_m, "sd": lcs_s}},
-            "trials": trials, "files": files}
-
-
 EXPERIMENTS: dict[str, Callable[..., dict[str, Any]]] = {
     "table-4.2": table_4_2,
     "ics": ics,
@@ -557,7 +483,7 @@ EXPERIMENTS: dict[str, Callable[..., dict[str, Any]]] = {
     "cfe": cfe,
     "three-level": three_level,
     "table-5.1": table_5_1,
-    "head-to-head": head_to_head,
+    "head-to-head": head_to_head.head_to_head,
     **{f"ch6-{name}": ch6.command(name) for name in ch6.COMPARISONS},
     "head-to-head-sequential": sequential.head_to_head_sequential,
 }

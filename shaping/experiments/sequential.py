@@ -34,6 +34,7 @@ from hfa.runner import run_trials
 from hfa.training import Trainer
 from shaping import autonomouse as am
 from shaping.experiments import ch6
+from shaping.experiments.head_to_head import demonstrate
 from shaping.experiments.report import cycles as scaled, mean_sd, write_table
 from shaping.forgetful import BackUp, ForgetfulWorld, other
 
@@ -81,18 +82,6 @@ def sequence_demonstrator(current: str, features: Mapping[str, Any], *, four: bo
     return f"approach_{target}"
 
 
-def _demonstrate(trainer: Trainer, world: ForgetfulWorld, demonstrator, cycles: int) -> int:
-    """One demonstrated episode; returns how many directives it took."""
-    directives = 0
-    for _ in range(cycles):
-        want = demonstrator(trainer.automaton.current, trainer.automaton.observe(world))
-        if want != trainer.automaton.current:
-            trainer.direct(want)
-            directives += 1
-        trainer.step()
-    return directives
-
-
 def teach(seed: int, *, transitions: str, hierarchy: str, scale: float = 1.0) -> tuple[Automaton, dict[str, int]]:
     """Teach the hierarchy by demonstration; returns it fitted and the teaching effort."""
     if hierarchy not in HIERARCHIES:
@@ -105,7 +94,7 @@ def teach(seed: int, *, transitions: str, hierarchy: str, scale: float = 1.0) ->
     for episode in range(APPROACH_EPISODES):
         world.reset(seed=seed * 1000 + episode)
         trainer.restart(bindings={"target": "AB"[episode % 2]})
-        effort["directives"] += _demonstrate(trainer, world, approach_demonstrator, scaled(APPROACH_CYCLES, scale))
+        effort["directives"] += demonstrate(trainer, world, approach_demonstrator, scaled(APPROACH_CYCLES, scale))
         effort["demonstrated_cycles"] += scaled(APPROACH_CYCLES, scale)
     approach.fit()
     sequence = sequence_automaton(approach, four=four)
@@ -113,7 +102,7 @@ def teach(seed: int, *, transitions: str, hierarchy: str, scale: float = 1.0) ->
     for episode in range(SEQUENCE_EPISODES):
         world.reset(seed=seed * 1000 + 100 + episode)
         trainer.restart()
-        effort["directives"] += _demonstrate(trainer, world, partial(sequence_demonstrator, four=four),
+        effort["directives"] += demonstrate(trainer, world, partial(sequence_demonstrator, four=four),
                                              scaled(SEQUENCE_CYCLES, scale))
         effort["demonstrated_cycles"] += scaled(SEQUENCE_CYCLES, scale)
     sequence.fit()
