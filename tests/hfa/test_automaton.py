@@ -426,3 +426,19 @@ def test_property_a_hierarchy_runs_exactly_one_path_of_states(commands):
             assert inner.running and running_states(inner) == [inner.current]
         else:
             assert not inner.running and running_states(inner) == []
+
+
+def test_a_trainer_teaches_a_parameterised_automaton_bound_to_one_target_then_another():
+    from hfa.training import Trainer
+
+    go = ScriptedBehaviour("go", parameters=("target",))
+    fetch = Automaton("fetch", {"go": State(go, {"target": "$thing"})}, parameters=("thing",))
+    world = ScriptedWorld(fetch.features, {}, targets=("ball", "cup"))
+    trainer = Trainer(fetch, world, bindings={"thing": "ball"})
+    trainer.direct("go")
+    trainer.step()
+    trainer.restart(bindings={"thing": "cup"})
+    trainer.direct("go")
+    assert go.started_with == [{"target": "ball"}, {"target": "cup"}]
+    with pytest.raises(UnboundParameter):
+        Trainer(Automaton("fetch2", {"go": State(go, {"target": "$thing"})}, parameters=("thing",)), world)
