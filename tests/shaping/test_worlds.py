@@ -7,6 +7,7 @@ import pytest
 from hfa.features import check_vector
 from hfa.world import Motion, World
 from shaping import autonomouse as am
+from shaping.forgetful import ForgetfulWorld, RailWorld
 from shaping.worlds import (ChaseEscapeWorld, ChaseFeedEscapeWorld, ChaseWorld, FindHiddenWorld, SearchWorld,
                             sonar_reading)
 
@@ -14,17 +15,22 @@ STILL_LIGHT = (1.0, 1.0, 0.0, 0.0)  # a light at (1, 1) that does not move
 
 
 def check_world(world: World, *, seed: int = 3, n_ticks: int = 25) -> None:
-    """The world contract: declared features match observations, seeded resets repeat, the clock
-    advances by ``tick_s``, and every locomotion command is accepted by the body."""
+    """The world contract: declared features match observations (a parameterised feature is
+    measured for every target), seeded resets repeat, the clock advances by ``tick_s``, and every
+    locomotion command is accepted by the body."""
     names = [f.name for f in world.features]
     assert len(names) == len(set(names))
+    plain = tuple(f for f in world.features if not f.parameters)
     runs = []
     for _ in range(2):
         world.reset(seed=seed)
         assert world.time_s == 0.0
         trace = []
         for i, motion in zip(range(n_ticks), [*Motion] * n_ticks):
-            check_vector(world.features, world.observe())
+            check_vector(plain, world.observe())
+            for feature in (f for f in world.features if f.parameters):
+                for target in world.targets:
+                    feature.check(world.measure(feature.name, {p: target for p in feature.parameters}))
             world.body.locomote(motion)
             world.tick()
             trace.append((world.observe(), round(world.time_s, 9)))
@@ -36,7 +42,8 @@ def check_world(world: World, *, seed: int = 3, n_ticks: int = 25) -> None:
 
 
 @pytest.mark.parametrize("make", [ChaseWorld, ChaseEscapeWorld, ChaseFeedEscapeWorld, FindHiddenWorld,
-                                  lambda: SearchWorld(granularity=16)])
+                                  lambda: SearchWorld(granularity=16), ForgetfulWorld,
+                                  lambda: ForgetfulWorld(transitions="result"), RailWorld])
 def test_world_contract(make):
     check_world(make())
 
