@@ -28,7 +28,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from hfa.behaviors.atomic import register_atomic
 from hfa.behaviors.base import Behavior
 from hfa.features import Feature, boolean, categorical
 from hfa.world import Motion
@@ -149,11 +148,12 @@ class ForgetfulWorld(AutonoMouseWorld):
         return Scene(pose or self.body.pose, OBJECTS_XY)
 
 
-@register_atomic
 class BackUp(Behavior):
     """Both wheels one step back (motor code 0000, Fig. 4.2): an atomic behaviour of AutonoMouse
     bodies, which the toolkit's four locomotion commands lack. An object behind is approached at
-    once by backing up, as the LCS's approach rules learn to (L610)."""
+    once by backing up, as the LCS's approach rules learn to (L610). Not registered with
+    :func:`hfa.behaviors.atomic.register_atomic`: it needs an AutonoMouse body (``drive``), and
+    the registry's behaviours work on any body."""
 
     name = "back_up"
 
