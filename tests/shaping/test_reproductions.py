@@ -12,7 +12,8 @@ from shaping.reproductions import (CFE_BASIC, CHASE_FIELDS, EXPERIMENTS, HOLISTI
                                    chase_escape_trial, upward_message_trial)
 
 SCALES = {"table-4.2": 0.05, "ics": 0.02, "table-4.5": 0.02, "cfe": 0.01, "three-level": 0.02, "holistic": 0.02, "table-5.1": 0.02, "head-to-head": 0.1,
-          "upward-message": 0.02}
+          "upward-message": 0.02,
+          **{f"ch6-exp{i}": 0.02 for i in range(1, 7)}, "head-to-head-sequential": 0.02}
 
 
 @pytest.mark.parametrize("name", sorted(EXPERIMENTS))
