@@ -15,7 +15,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 from hfa.behaviors.atomic import Idle
 from hfa.behaviors.base import Behavior
-from hfa.errors import Error, FeatureError, RecursionRefused, UnboundParameter
+from hfa.errors import DefinitionError, Error, FeatureError, RecursionRefused, UnboundParameter, brief
 from hfa.features import DONE, FAILED, Feature
 from hfa.learners.encoding import Encoder
 from hfa.learners.examples import ExampleSet
@@ -86,22 +86,29 @@ class Automaton(Behavior):
                  *, parameters: Sequence[str] = (), learner: TransitionLearner | None = None) -> None:
         super().__init__()
         if not isinstance(name, str) or not name:
-            raise ValueError(f"automaton name must be a non-empty string, got {name!r}")
+            raise DefinitionError(f"automaton name must be a non-empty string, got {brief(name)}")
         self.name = name
         self.parameters = tuple(parameters)
+        self.library_version: str | None = None
+        """Digest of the library entry this automaton was loaded from or last saved as (None: built
+        here). :meth:`hfa.library.Library.save` compares it with the file's entry to detect a lost update."""
         self.states: dict[str, State] = {START: State(Idle())}
+        self._below: tuple[int, frozenset[str]] | None = None
+        self._constructing = True
         for state_name, behavior in states.items():
             self.add_state(state_name, behavior)
+        self._constructing = False
         uses = [f if isinstance(f, FeatureUse) else FeatureUse(f) for f in features]
         for u in uses:
             for param, target in u.bindings.items():
                 if param not in u.feature.parameters:
-                    raise ValueError(f"automaton {name!r}: feature {u.feature.name!r} binds unknown parameter {param!r}")
+                    raise DefinitionError(f"automaton {brief(name)}: feature {brief(u.feature.name)} binds unknown parameter {brief(param)}")
                 if target.startswith("$") and target[1:] not in self.parameters:
-                    raise ValueError(f"automaton {name!r}: feature {u.feature.name!r} binds {param!r} to {target!r}, not a parameter of {name!r}")
+                    raise DefinitionError(f"automaton {brief(name)}: feature {brief(u.feature.name)} binds {brief(param)} to {brief(target)}, "
+                                          f"not a parameter of {brief(name)}")
         keys = [u.key for u in uses]
         if len(set(keys)) != len(keys) or set(keys) & set(FLAGS):
-            raise ValueError(f"automaton {name!r}: feature keys must be unique and not 'done'/'failed', got {keys}")
+            raise DefinitionError(f"automaton {brief(name)}: feature keys must be unique and not 'done'/'failed', got {brief(keys)}")
         self.feature_uses = tuple(uses) + (FeatureUse(DONE), FeatureUse(FAILED))
         self._features = tuple(Feature(u.key, u.feature.kind, u.feature.values, u.feature.period) for u in self.feature_uses)
         self.encoder = Encoder([(u.key, u.feature) for u in self.feature_uses])
@@ -115,20 +122,27 @@ class Automaton(Behavior):
         """Add a state; validates before changing anything."""
         state = behavior if isinstance(behavior, State) else State(behavior)
         if not isinstance(name, str) or not name or name in RESERVED:
-            raise ValueError(f"automaton {self.name!r}: state name {name!r} is empty or reserved ({', '.join(RESERVED)})")
+            raise DefinitionError(f"automaton {brief(self.name)}: state name {brief(name)} is empty or reserved ({', '.join(RESERVED)})")
         if name in self.states:
-            raise ValueError(f"automaton {self.name!r}: state {name!r} already exists")
+            raise DefinitionError(f"automaton {brief(self.name)}: state {brief(name)} already exists")
         if not isinstance(state.behavior, Behavior):
-            raise TypeError(f"automaton {self.name!r}: state {name!r} needs a Behavior, got {type(state.behavior).__name__}")
-        cycle = find_cycle(state.behavior, self)
+            raise TypeError(f"automaton {brief(self.name)}: state {brief(name)} needs a Behavior, got {type(state.behavior).__name__}")
+        # While this automaton is being constructed nothing contains it yet, so only a descendant
+        # with its name can close a cycle: the cached name sets answer that without a walk.
+        below = state.behavior.automata_below() if isinstance(state.behavior, Automaton) else frozenset()
+        cycle = find_cycle(state.behavior, self) if not self._constructing or self.name in below else None
         if cycle:
-            raise RecursionRefused(f"state {name!r} would make {self.name!r} its own descendant: {' -> '.join(cycle)}")
+            raise RecursionRefused(f"state {brief(name)} would make {brief(self.name)} its own descendant: {' -> '.join(cycle)}")
         for param, target in state.bindings.items():
             if param not in state.behavior.parameters:
-                raise ValueError(f"automaton {self.name!r}: state {name!r} binds unknown parameter {param!r}")
+                raise DefinitionError(f"automaton {brief(self.name)}: state {brief(name)} binds unknown parameter {brief(param)}")
             if target.startswith("$") and target[1:] not in self.parameters:
-                raise ValueError(f"automaton {self.name!r}: state {name!r} binds {param!r} to {target!r}, not a parameter of {self.name!r}")
+                raise DefinitionError(f"automaton {brief(self.name)}: state {brief(name)} binds {brief(param)} to {brief(target)}, "
+                                      f"not a parameter of {brief(self.name)}")
         self.states[name] = state
+        if not self._constructing:  # this automaton may be inside others: their cached name sets are stale
+            Automaton._generation += 1
+        self._below = None
 
     @property
     def state_names(self) -> tuple[str, ...]:
@@ -143,6 +157,28 @@ class Automaton(Behavior):
     def children(self) -> Iterable[Behavior]:
         """The behaviours of the states."""
         return (s.behavior for s in self.states.values())
+
+    _generation = 0  # bumped by every add_state after construction
+
+    def automata_below(self) -> frozenset[str]:
+        """The names of this automaton and of every automaton below it (cached until a state is added anywhere)."""
+        if self._below is not None and self._below[0] == Automaton._generation:
+            return self._below[1]
+        # Iterative post-order, so a deep hierarchy cannot exhaust the stack.
+        stack: list[tuple[Automaton, bool]] = [(self, False)]
+        while stack:
+            node, expanded = stack.pop()
+            if node._below is not None and node._below[0] == Automaton._generation:
+                continue
+            subs = [c for c in node.children() if isinstance(c, Automaton)]
+            if expanded:
+                names = frozenset({node.name}).union(*(c._below[1] for c in subs if c._below is not None))
+                node._below = (Automaton._generation, names)
+                continue
+            stack.append((node, True))
+            stack.extend((c, False) for c in subs)
+        assert self._below is not None
+        return self._below[1]
 
     # -- learning ----------------------------------------------------------------------------
     def fit(self) -> "Automaton":
@@ -210,7 +246,7 @@ class Automaton(Behavior):
     def switch(self, world, next_state: str) -> None:
         """Leave the current state for ``next_state``: stop, flag if it is a flag state, start."""
         if next_state not in self.states and next_state not in FLAGS:
-            raise Error(f"automaton {self.name!r} has no state {next_state!r}")
+            raise Error(f"automaton {brief(self.name)} has no state {brief(next_state)}")
         if next_state == self.current:
             return
         self.states[self.current].behavior.stop(world)
@@ -237,24 +273,25 @@ def find_cycle(behavior: Behavior, root: Behavior) -> list[str] | None:
     """The path from ``root`` back to itself through ``behavior``, or None if there is no cycle.
 
     Automata are identified by object and by name, so a library automaton that refers to its own
-    name is refused as well as an object placed inside itself.
+    name is refused as well as an object placed inside itself. The walk visits each behaviour once
+    and keeps its own stack, so it is linear in the size of the hierarchy at any depth.
     """
-
-    seen: set[int] = set()  # a behaviour shared by several states is walked once
-
-    def walk(node: Behavior, path: list[str]) -> list[str] | None:
+    parent: dict[int, Behavior | None] = {id(behavior): None}
+    stack = [behavior]
+    while stack:
+        node = stack.pop()
         if node is root or (isinstance(node, Automaton) and node.name == root.name):
-            return path + [root.name]
-        if id(node) in seen:
-            return None
-        seen.add(id(node))
-        for child in getattr(node, "children", lambda: ())():
-            found = walk(child, path + [node.name])
-            if found:
-                return found
-        return None
-
-    return walk(behavior, [root.name])
+            path = []
+            at: Behavior | None = node
+            while at is not None:
+                path.append(at.name)
+                at = parent[id(at)]
+            return [root.name, *reversed(path[1:]), root.name]
+        for child in (node.children() if isinstance(node, Automaton) else ()):
+            if id(child) not in parent:
+                parent[id(child)] = node
+                stack.append(child)
+    return None
 
 
 def trivial(behavior: Behavior, name: str) -> Automaton:

@@ -12,9 +12,13 @@ import numbers
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-from hfa.errors import FeatureError
+from hfa.errors import FeatureError, brief
 
 KINDS = ("categorical", "continuous", "toroidal")
+MAX_MAGNITUDE = 1e38
+"""The largest magnitude of a numeric feature value: the decision trees split on float32 columns."""
+PERIOD_RANGE = (1e-6, 1e9)
+"""The periods a toroidal feature may have, so that its phase ``2*pi*value/period`` stays finite."""
 
 
 @dataclass(frozen=True)
@@ -39,19 +43,25 @@ class Feature:
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
-            raise FeatureError(f"feature name must be a non-empty string, got {self.name!r}")
-        if self.kind not in KINDS:
-            raise FeatureError(f"feature {self.name!r}: kind must be one of {KINDS}, got {self.kind!r}")
+            raise FeatureError(f"feature name must be a non-empty string, got {brief(self.name)}")
+        name = brief(self.name)
+        if not isinstance(self.kind, str) or self.kind not in KINDS:
+            raise FeatureError(f"feature {name}: kind must be one of {KINDS}, got {brief(self.kind)}")
+        if not isinstance(self.parameters, tuple) or not all(isinstance(p, str) and p for p in self.parameters):
+            raise FeatureError(f"feature {name}: parameters must be names, got {brief(self.parameters)}")
         if self.kind == "categorical":
+            if not all(isinstance(v, str) or (isinstance(v, numbers.Real) and -MAX_MAGNITUDE <= v <= MAX_MAGNITUDE) for v in self.values):
+                raise FeatureError(f"feature {name}: categorical values must be strings, finite numbers or booleans, got {brief(self.values)}")
             if len(self.values) < 1 or len(set(self.values)) != len(self.values):
-                raise FeatureError(f"feature {self.name!r}: categorical values must be distinct and non-empty, got {self.values!r}")
+                raise FeatureError(f"feature {name}: categorical values must be distinct and non-empty, got {brief(self.values)}")
         elif self.values:
-            raise FeatureError(f"feature {self.name!r}: only categorical features have values")
+            raise FeatureError(f"feature {name}: only categorical features have values")
         if self.kind == "toroidal":
-            if not isinstance(self.period, (int, float)) or not math.isfinite(self.period) or self.period <= 0:
-                raise FeatureError(f"feature {self.name!r}: toroidal period must be a positive finite number, got {self.period!r}")
+            low, high = PERIOD_RANGE
+            if isinstance(self.period, bool) or not isinstance(self.period, (int, float)) or not low <= self.period <= high:
+                raise FeatureError(f"feature {name}: toroidal period must be a positive finite number from {low:g} to {high:g}, got {brief(self.period)}")
         elif self.period is not None:
-            raise FeatureError(f"feature {self.name!r}: only toroidal features have a period")
+            raise FeatureError(f"feature {name}: only toroidal features have a period")
 
     def check(self, value: Any) -> Any:
         """Return ``value`` as a plain Python value if valid for this feature, else raise :class:`FeatureError`.
@@ -60,13 +70,14 @@ class Feature:
         float) is what examples store and what library files can hold.
         """
         if self.kind == "categorical":
-            if value not in self.values or (isinstance(value, float) and math.isnan(value)):
-                raise FeatureError(f"feature {self.name!r}: value {value!r} is not one of {list(self.values)!r}")
-            return self.values[self.values.index(value)]
+            try:
+                return self.values[self.values.index(value)]
+            except (ValueError, TypeError):  # not among them (NaN never is), or not comparable
+                raise FeatureError(f"feature {brief(self.name)}: value {brief(value)} is not one of {brief(list(self.values))}") from None
         if isinstance(value, bool) or not isinstance(value, numbers.Real):
-            raise FeatureError(f"feature {self.name!r}: expected a number, got {value!r}")
-        if not math.isfinite(value):
-            raise FeatureError(f"feature {self.name!r}: value {value!r} is not finite")
+            raise FeatureError(f"feature {brief(self.name)}: expected a number, got {brief(value)}")
+        if not -MAX_MAGNITUDE <= value <= MAX_MAGNITUDE:  # a comparison: NaN fails it, and 10**400 does not overflow
+            raise FeatureError(f"feature {brief(self.name)}: value {brief(value)} is not finite, or of magnitude above {MAX_MAGNITUDE:g}")
         if isinstance(value, (int, float)):
             return value
         return int(value) if isinstance(value, numbers.Integral) else float(value)
@@ -86,14 +97,14 @@ class Feature:
     def from_dict(cls, data: Mapping) -> "Feature":
         """Inverse of :meth:`to_dict`; raises :class:`FeatureError` on a malformed entry."""
         if not isinstance(data, Mapping):
-            raise FeatureError(f"a feature must be an object, got {data!r}")
+            raise FeatureError(f"a feature must be an object, got {brief(data)}")
         unknown = set(data) - {"name", "kind", "values", "period", "parameters"}
         if unknown:
-            raise FeatureError(f"feature {data.get('name')!r}: unknown keys {sorted(unknown)}")
+            raise FeatureError(f"feature {brief(data.get('name'))}: unknown keys {brief(sorted(unknown))}")
         values = data.get("values", [])
         params = data.get("parameters", [])
         if not isinstance(values, list) or not isinstance(params, list):
-            raise FeatureError(f"feature {data.get('name')!r}: values and parameters must be lists")
+            raise FeatureError(f"feature {brief(data.get('name'))}: values and parameters must be lists")
         return cls(
             name=data.get("name"),
             kind=data.get("kind"),
@@ -134,5 +145,5 @@ def check_vector(features: tuple[Feature, ...], vector: Mapping[str, Any]) -> di
     given = set(vector)
     if declared != given:
         missing, extra = sorted(declared - given), sorted(given - declared)
-        raise FeatureError(f"feature vector mismatch: missing {missing}, extra {extra}")
+        raise FeatureError(f"feature vector mismatch: missing {brief(missing)}, extra {brief(extra)}")
     return {f.name: f.check(vector[f.name]) for f in features}

@@ -11,25 +11,29 @@ file is executed. Writes are atomic and serialised with a lock file; the format 
 from __future__ import annotations
 
 import fcntl
+import hashlib
 import json
 import os
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Iterator, Mapping
+from typing import Any, Iterable, Iterator, Mapping
 
 from hfa.automaton import FLAGS, START, Automaton, FeatureUse, State
 from hfa.behaviors.atomic import ATOMIC, make_atomic
 from hfa.behaviors.base import Behavior
-from hfa.errors import Error, LibraryError
+from hfa.errors import Error, LibraryError, SaveConflict, brief, cut
 from hfa.features import Feature, check_vector
-from hfa.files import loads_strict, write_atomic
-from hfa.learners.examples import ExampleSet
+from hfa.files import NAME_MAX, check_path, loads_strict, remove_stale_temporaries, sibling, write_atomic, write_target
+from hfa.learners.examples import Example, ExampleSet
 from hfa.learners.transition import SHARED, TransitionLearner
 from hfa.learners.tree import TransitionTree
 
 FORMAT_VERSION = 1
 MAX_AUTOMATA = 10_000
 MAX_EXAMPLES = 1_000_000
+MAX_DEPTH = 100
+"""The deepest hierarchy a library may hold (a chain of automata using one another); running one
+recurses once per level, and the paper's hierarchies are three levels deep."""
 
 
 def parse(text: str, source: str = "<library>") -> dict[str, dict]:
@@ -38,50 +42,104 @@ def parse(text: str, source: str = "<library>") -> dict[str, dict]:
     Every automaton is built once on the way, so anything that would fail on use fails here.
     Raises :class:`LibraryError` naming ``source``, the place in the document and the reason.
     """
-    try:
-        doc = loads_strict(text)
-    except (ValueError, RecursionError) as exc:
-        raise LibraryError(f"{source}: not a valid JSON document: {exc}") from None
-    if not isinstance(doc, dict):
-        raise LibraryError(f"{source}: the top level must be an object")
-    version = doc.get("format_version")
-    if type(version) is not int or version != FORMAT_VERSION:
-        raise LibraryError(f"{source}: format_version: this toolkit reads version {FORMAT_VERSION}, the file says {version!r}")
-    unknown = set(doc) - {"format_version", "automata"}
-    if unknown:
-        raise LibraryError(f"{source}: unknown top-level keys {sorted(unknown)}")
-    entries = doc.get("automata")
-    if not isinstance(entries, dict) or len(entries) > MAX_AUTOMATA:
-        raise LibraryError(f"{source}: automata: must be an object of at most {MAX_AUTOMATA} entries")
-    _check_no_cycles(entries, source)
+    entries = _document(text, source)
     built: dict[str, Automaton] = {}
     for name in entries:
         _build(name, entries, source, built)
     return entries
 
 
-def _check_no_cycles(entries: Mapping[str, Any], source: str) -> None:
-    def refs(name: str) -> list[str]:
-        states = entries[name].get("states") if isinstance(entries[name], dict) else None
-        if not isinstance(states, dict):
-            return []
-        return [s["behavior"]["automaton"] for s in states.values()
-                if isinstance(s, dict) and isinstance(s.get("behavior"), dict) and isinstance(s["behavior"].get("automaton"), str)]
+def entry_version(entry: Mapping[str, Any]) -> str:
+    """SHA-256 of an entry in canonical JSON: what a save compares to see that an entry changed."""
+    return hashlib.sha256(json.dumps(entry, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
 
-    done: set[str] = set()
 
-    def visit(name: str, path: list[str]) -> None:
-        if name in path:
-            cycle = path[path.index(name):] + [name]
-            raise LibraryError(f"{source}: automata.{path[-1]}: recursion refused, cycle {' -> '.join(cycle)}")
-        if name in done or name not in entries:
-            return
-        for child in refs(name):
-            visit(child, path + [name])
-        done.add(name)
+def _document(text: str, source: str) -> dict[str, dict]:
+    """The entries of a document whose JSON, top level and reference graph are valid (entries not built yet)."""
+    try:
+        doc = loads_strict(text)
+    except ValueError as exc:
+        raise LibraryError(f"{source}: not a valid JSON document: {exc}") from None
+    if not isinstance(doc, dict):
+        raise LibraryError(f"{source}: the top level must be an object")
+    version = doc.get("format_version")
+    if type(version) is not int or version != FORMAT_VERSION:
+        raise LibraryError(f"{source}: format_version: this toolkit reads version {FORMAT_VERSION}, the file says {brief(version)}")
+    unknown = set(doc) - {"format_version", "automata"}
+    if unknown:
+        raise LibraryError(f"{source}: unknown top-level keys {brief(sorted(unknown))}")
+    entries = doc.get("automata")
+    if not isinstance(entries, dict) or len(entries) > MAX_AUTOMATA:
+        raise LibraryError(f"{source}: automata: must be an object of at most {MAX_AUTOMATA} entries")
+    _check_graph(entries, source)
+    return entries
 
-    for name in entries:
-        visit(name, [])
+
+def _refs(entry: Any) -> list[str]:
+    states = entry.get("states") if isinstance(entry, dict) else None
+    if not isinstance(states, dict):
+        return []
+    return [s["behavior"]["automaton"] for s in states.values()
+            if isinstance(s, dict) and isinstance(s.get("behavior"), dict) and isinstance(s["behavior"].get("automaton"), str)]
+
+
+def _check_graph(entries: Mapping[str, Any], source: str) -> None:
+    """Refuse a cycle or a hierarchy deeper than :data:`MAX_DEPTH`: one depth-first walk over the whole graph.
+
+    The walk keeps its own stack, so it is linear in automata plus references at any depth.
+    """
+    refs = {name: [r for r in _refs(entry) if r in entries] for name, entry in entries.items()}
+    depth: dict[str, int] = {}  # finished automata: the longest chain of automata from each, itself included
+    for root in entries:
+        if root in depth:
+            continue
+        path, on_path, stack = [], set(), [(root, iter(refs[root]))]
+        path.append(root)
+        on_path.add(root)
+        while stack:
+            name, children = stack[-1]
+            child = next(children, None)
+            if child is None:
+                stack.pop()
+                path.pop()
+                on_path.discard(name)
+                depth[name] = 1 + max((depth[c] for c in refs[name]), default=0)
+                if depth[name] > MAX_DEPTH:
+                    raise LibraryError(f"{source}: automata.{cut(name)}: automata nested {depth[name]} deep; "
+                                       f"at most {MAX_DEPTH} levels are allowed")
+            elif child in on_path:
+                cycle = path[path.index(child):] + [child]
+                raise LibraryError(f"{source}: automata.{cut(name)}: recursion refused, cycle {' -> '.join(map(cut, cycle))}")
+            elif child not in depth:
+                path.append(child)
+                on_path.add(child)
+                stack.append((child, iter(refs[child])))
+
+
+def _below(names: Iterable[str], entries: Mapping[str, Any]) -> set[str]:
+    """``names`` and every automaton they use, directly or not."""
+    out, todo = set(), [n for n in names if n in entries]
+    while todo:
+        name = todo.pop()
+        if name not in out:
+            out.add(name)
+            todo.extend(r for r in _refs(entries[name]) if r in entries)
+    return out
+
+
+def _users(names: Iterable[str], entries: Mapping[str, Any]) -> set[str]:
+    """``names`` and every automaton that uses one of them, directly or not."""
+    used_by: dict[str, list[str]] = {}
+    for user, entry in entries.items():
+        for ref in _refs(entry):
+            used_by.setdefault(ref, []).append(user)
+    out, todo = set(), list(names)
+    while todo:
+        name = todo.pop()
+        if name not in out:
+            out.add(name)
+            todo.extend(used_by.get(name, ()))
+    return out
 
 
 def _build(name: str, entries: Mapping[str, Any], source: str, built: dict[str, Automaton]) -> Automaton:
@@ -92,7 +150,7 @@ def _build(name: str, entries: Mapping[str, Any], source: str, built: dict[str, 
     """
     if name in built:
         return built[name]
-    where = f"automata.{name}"
+    where = f"automata.{cut(name)}"
     try:
         return _build_entry(name, entries, source, built)
     except LibraryError:
@@ -107,7 +165,7 @@ def _build_entry(name: str, entries: Mapping[str, Any], source: str, built: dict
         raise ValueError("an automaton entry must be an object")
     unknown = set(entry) - {"parameters", "states", "features", "learner", "examples", "trees"}
     if unknown:
-        raise ValueError(f"unknown keys {sorted(unknown)}")
+        raise ValueError(f"unknown keys {brief(sorted(unknown))}")
     params = entry.get("parameters", [])
     if not isinstance(params, list) or not all(isinstance(p, str) and p for p in params):
         raise ValueError("parameters: must be a list of names")
@@ -116,20 +174,20 @@ def _build_entry(name: str, entries: Mapping[str, Any], source: str, built: dict
     if not isinstance(raw_states, dict):
         raise ValueError("states: must be an object")
     for state_name, raw in raw_states.items():
-        at = f"states.{state_name}"
+        at = f"states.{cut(state_name)}"
         if not isinstance(raw, dict) or not isinstance(raw.get("behavior"), dict) or len(raw["behavior"]) != 1:
             raise ValueError(f"{at}.behavior: must be {{\"atomic\": NAME}} or {{\"automaton\": NAME}}")
         (kind, ref), = raw["behavior"].items()
         if kind == "atomic":
             if ref not in ATOMIC:
-                raise ValueError(f"{at}.behavior: unknown atomic behaviour {ref!r}; known: {sorted(ATOMIC)}")
+                raise ValueError(f"{at}.behavior: unknown atomic behaviour {brief(ref)}; known: {sorted(ATOMIC)}")
             behavior: Behavior = make_atomic(ref)
         elif kind == "automaton":
             if ref not in entries:
-                raise ValueError(f"{at}.behavior: no automaton named {ref!r} in this library")
+                raise ValueError(f"{at}.behavior: no automaton named {brief(ref)} in this library")
             behavior = _build(ref, entries, source, built)
         else:
-            raise ValueError(f"{at}.behavior: kind must be 'atomic' or 'automaton', got {kind!r}")
+            raise ValueError(f"{at}.behavior: kind must be 'atomic' or 'automaton', got {brief(kind)}")
         bindings = raw.get("bindings", {})
         if not isinstance(bindings, dict) or not all(isinstance(v, str) for v in bindings.values()):
             raise ValueError(f"{at}.bindings: must map parameters to target names")
@@ -158,16 +216,19 @@ def _build_entry(name: str, entries: Mapping[str, Any], source: str, built: dict
     raw_examples = entry.get("examples", [])
     if not isinstance(raw_examples, list) or len(raw_examples) > MAX_EXAMPLES:
         raise ValueError(f"examples: must be a list of at most {MAX_EXAMPLES}")
+    examples = []
+    known = set(auto.state_names)
     for i, raw in enumerate(raw_examples):
         try:
-            example = ExampleSet.from_list([raw]).examples[0]
+            example = Example.from_dict(raw)
             for s in (example.state, example.next_state):
-                if s not in auto.state_names:
-                    raise ValueError(f"names unknown state {s!r}")
+                if s not in known:
+                    raise ValueError(f"names unknown state {brief(s)}")
             check_vector(auto.features, example.features)
         except (Error, ValueError) as exc:
             raise ValueError(f"examples[{i}]: {exc}") from None
-    auto.examples = ExampleSet.from_list(raw_examples)
+        examples.append(example)
+    auto.examples = ExampleSet.of(examples)
     trees = entry.get("trees")
     if trees is not None:
         if not isinstance(trees, dict):
@@ -175,13 +236,13 @@ def _build_entry(name: str, entries: Mapping[str, Any], source: str, built: dict
         compiled = {}
         for key, raw in trees.items():
             if key not in (auto.state_names if not learner.stateless else (SHARED,)):
-                raise ValueError(f"trees.{key}: no such state")
+                raise ValueError(f"trees.{cut(key)}: no such state")
             try:
                 tree = TransitionTree.from_dict(raw, params=learner.tree_params())
             except ValueError as exc:
-                raise ValueError(f"trees.{key}: {exc}") from None
+                raise ValueError(f"trees.{cut(key)}: {exc}") from None
             if tree.n_features_in_ != auto.encoder.width or set(tree.classes_) - set(auto.state_names):
-                raise ValueError(f"trees.{key}: tree does not fit the automaton's features or states")
+                raise ValueError(f"trees.{cut(key)}: tree does not fit the automaton's features or states")
             compiled[key] = tree
         auto.use_trees(compiled)
     built[name] = auto
@@ -207,79 +268,173 @@ def to_entry(automaton: Automaton) -> dict[str, Any]:
             "learner": automaton.learner.get_params(), "examples": automaton.examples.to_list(), "trees": trees}
 
 
-def _sub_automata(automaton: Automaton) -> Iterator[Automaton]:
-    """The automata of the states that :func:`to_entry` keeps, depth first."""
-    used = automaton.examples.states()
-    for name, state in automaton.states.items():
-        if name in used and isinstance(state.behavior, Automaton):
-            yield from _sub_automata(state.behavior)
-            yield state.behavior
+def _sub_automata(automaton: Automaton) -> list[Automaton]:
+    """The automata of the states that :func:`to_entry` keeps, below ones first, each once."""
+    order: list[Automaton] = []
+    seen = {id(automaton)}
+    stack: list[tuple[Automaton, bool]] = [(automaton, False)]
+    while stack:
+        node, expanded = stack.pop()
+        if expanded:
+            if node is not automaton:
+                order.append(node)
+            continue
+        stack.append((node, True))
+        used = node.examples.states()
+        for name, state in reversed(node.states.items()):
+            if name in used and isinstance(state.behavior, Automaton) and id(state.behavior) not in seen:
+                seen.add(id(state.behavior))
+                stack.append((state.behavior, False))
+    return order
 
 
 class Library:
-    """A library file. Every call reads the file afresh, so several processes can share it."""
+    """A library file. Every call reads the file afresh, so several processes can share it.
+
+    A save never replaces an entry that another process changed since this one read it (a lost
+    update), unless asked to: see :meth:`save`.
+    """
 
     def __init__(self, path: str | os.PathLike) -> None:
-        self.path = Path(path)
+        try:
+            self.path = check_path(path, "library")
+        except ValueError as exc:
+            raise LibraryError(str(exc)) from None
 
     @contextmanager
     def _locked(self) -> Iterator[None]:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        with open(self.path.with_name(self.path.name + ".lock"), "w") as lock:
+        target = write_target(self.path)
+        if target.is_dir():
+            raise LibraryError(f"{self.path}: is a folder, not a library file")
+        if len(target.name.encode("utf-8", "surrogatepass")) > NAME_MAX:
+            raise LibraryError(f"{self.path}: the file name is longer than {NAME_MAX} bytes, more than file systems allow")
+        try:
+            target.parent.mkdir(parents=True, exist_ok=True)
+            lock = open(sibling(target, ".lock"), "w")
+        except OSError as exc:
+            raise LibraryError(f"{self.path}: cannot lock the library for writing: {exc}") from None
+        with lock:
             fcntl.flock(lock, fcntl.LOCK_EX)
             try:
+                remove_stale_temporaries(target)  # left by writers killed before their rename
                 yield
             finally:
                 fcntl.flock(lock, fcntl.LOCK_UN)
 
-    def _entries(self) -> dict[str, dict]:
-        if not self.path.exists():
-            return {}
+    def _text(self) -> str | None:
         try:
-            text = self.path.read_text(encoding="utf-8")
+            if self.path.is_dir():
+                raise LibraryError(f"{self.path}: is a folder, not a library file")
+            return self.path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            return None
         except (OSError, UnicodeDecodeError) as exc:
             raise LibraryError(f"{self.path}: cannot be read: {exc}") from None
-        return parse(text, str(self.path))
+
+    def _entries(self) -> dict[str, dict]:
+        text = self._text()
+        return {} if text is None else parse(text, str(self.path))
 
     def names(self) -> list[str]:
-        """The automata in the library, sorted."""
+        """The automata in the library, sorted (the whole file is validated)."""
         return sorted(self._entries())
 
     def entry(self, name: str) -> dict:
         """The stored JSON entry of one automaton."""
         entries = self._entries()
         if name not in entries:
-            raise LibraryError(f"{self.path}: no automaton named {name!r}; it has {sorted(entries)}")
+            raise LibraryError(f"{self.path}: no automaton named {brief(name)}; it has {brief(sorted(entries))}")
         return entries[name]
 
     def load(self, name: str) -> Automaton:
         """A fresh, runnable instance of the automaton ``name`` (its sub-automata fresh too)."""
-        entries = self._entries()
-        if name not in entries:
-            raise LibraryError(f"{self.path}: no automaton named {name!r}; it has {sorted(entries)}")
-        return _build(name, entries, str(self.path), {})
+        return self.load_with_entry(name)[0]
 
-    def save(self, automaton: Automaton) -> None:
-        """Add or replace ``automaton`` and the sub-automata it uses, atomically."""
+    def load_with_entry(self, name: str) -> tuple[Automaton, dict]:
+        """:meth:`load` and :meth:`entry` from one read of the file, so the two always match.
+
+        The JSON, the reference graph and ``name`` with every automaton below it are validated;
+        the rest of the file is validated by :meth:`names`, :meth:`save` and ``hfa library validate``.
+        """
+        text = self._text()
+        entries = {} if text is None else _document(text, str(self.path))
+        if name not in entries:
+            raise LibraryError(f"{self.path}: no automaton named {brief(name)}; it has {brief(sorted(entries))}")
+        built: dict[str, Automaton] = {}
+        automaton = _build(name, entries, str(self.path), built)
+        for sub_name, sub in built.items():
+            sub.library_version = entry_version(entries[sub_name])
+        return automaton, entries[name]
+
+    def save(self, automaton: Automaton, *, overwrite: bool = False) -> None:
+        """Add or replace ``automaton`` and the sub-automata it uses, atomically.
+
+        Each entry written is compared with the file as it is now, under the lock:
+
+        - an entry the file does not have, or has unchanged since ``automaton`` (or that sub-automaton)
+          was loaded or last saved, is written;
+        - a sub-automaton unchanged here whose entry another process changed meanwhile is left as
+          the file has it, and the saved automaton uses that newer entry (a retrained part is kept);
+        - an entry changed both here and in the file is a conflict: :class:`SaveConflict` names them
+          and nothing is written, unless ``overwrite`` is true;
+        - ``automaton`` itself, if it was built here rather than loaded, replaces the file's entry
+          of that name (saving a name is asking for it), as ``overwrite`` does.
+        """
         with self._locked():
-            entries = self._entries()
+            text = self._text()
+            entries = {} if text is None else parse(text, str(self.path))
+            written: dict[str, tuple[Automaton, dict, str]] = {}
+            conflicts = []
             for sub in [*_sub_automata(automaton), automaton]:
-                entries[sub.name] = to_entry(sub)
-            self._write(entries)
+                entry = to_entry(sub)
+                version = entry_version(entry)
+                current = entries.get(sub.name)
+                now = None if current is None else entry_version(current)
+                if now is None or now == version or now == sub.library_version or overwrite:
+                    written[sub.name] = (sub, entry, version)
+                elif sub is automaton and sub.library_version is None:
+                    written[sub.name] = (sub, entry, version)
+                elif sub is not automaton and version == sub.library_version:
+                    written.pop(sub.name, None)  # keep the newer entry the file has
+                else:
+                    conflicts.append(sub.name)
+            if conflicts:
+                raise SaveConflict(f"{self.path}: not saved: {brief(conflicts)} changed in the file since this process read "
+                                   f"{'it' if len(conflicts) == 1 else 'them'} and here too; reload them, or save with overwrite")
+            for name, (_, entry, _) in written.items():
+                entries[name] = entry
+            self._write(entries, changed=written)
+            for sub, _, version in written.values():
+                sub.library_version = version
 
     def delete(self, name: str) -> None:
         """Remove an automaton that no other automaton uses."""
         with self._locked():
             entries = self._entries()
             if name not in entries:
-                raise LibraryError(f"{self.path}: no automaton named {name!r}")
-            users = [n for n, e in entries.items() if any(s["behavior"].get("automaton") == name for s in e["states"].values())]
+                raise LibraryError(f"{self.path}: no automaton named {brief(name)}")
+            users = [n for n, e in entries.items() if name in _refs(e)]
             if users:
-                raise LibraryError(f"{self.path}: {name!r} is used by {users}; delete those first")
+                raise LibraryError(f"{self.path}: {brief(name)} is used by {brief(users)}; delete those first")
             del entries[name]
-            self._write(entries)
+            self._write(entries, changed=())
 
-    def _write(self, entries: dict[str, dict]) -> None:
-        text = json.dumps({"format_version": FORMAT_VERSION, "automata": entries}, indent=1, allow_nan=False)
-        parse(text, str(self.path))  # never write what could not be read back
-        write_atomic(self.path, text + "\n")
+    def _write(self, entries: dict[str, dict], *, changed: Iterable[str]) -> None:
+        """Write ``entries``, whose unchanged part was validated when read: only the ``changed``
+        entries and the automata that use them are built again."""
+        doc = {"format_version": FORMAT_VERSION, "automata": entries}
+        text = json.dumps(doc, indent=1, allow_nan=False)
+        source = str(self.path)
+        try:
+            if loads_strict(text) != doc:
+                raise ValueError("it does not read back as what was written")
+        except ValueError as exc:  # never write what could not be read back
+            raise LibraryError(f"{source}: refusing to write a document that does not read back: {exc}") from None
+        _check_graph(entries, source)
+        built: dict[str, Automaton] = {}
+        for name in _users(changed, entries):
+            _build(name, entries, source, built)
+        try:
+            write_atomic(self.path, text + "\n")
+        except OSError as exc:
+            raise LibraryError(f"{self.path}: cannot be written: {exc}") from None

@@ -8,9 +8,10 @@ directives removes exactly the examples they added.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any, Iterable, Mapping
+
+from hfa.errors import brief
 
 KINDS = ("directive", "default", "correction")
 
@@ -48,14 +49,14 @@ class Example:
             raise ValueError(f"an example must be an object, got {type(data).__name__}")
         for key, typ in (("state", str), ("next", str), ("kind", str), ("features", Mapping)):
             if not isinstance(data.get(key), typ):
-                raise ValueError(f"example field {key!r} is missing or not a {typ.__name__}: {data.get(key)!r}")
+                raise ValueError(f"example field {key!r} is missing or not a {typ.__name__}: {brief(data.get(key))}")
         if data["kind"] not in KINDS:
-            raise ValueError(f"example field 'kind' must be one of {KINDS}, got {data['kind']!r}")
+            raise ValueError(f"example field 'kind' must be one of {KINDS}, got {brief(data['kind'])}")
         t, d = data.get("time_s"), data.get("directive")
-        if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t) or not 0 <= t < 1e9:
-            raise ValueError(f"example field 'time_s' must be a finite non-negative number, got {t!r}")
+        if isinstance(t, bool) or not isinstance(t, (int, float)) or not 0 <= t < 1e9:  # a comparison, not isfinite: 10**400 is an int
+            raise ValueError(f"example field 'time_s' must be a number from 0 to 1e9, got {brief(t)}")
         if isinstance(d, bool) or not isinstance(d, int) or not 0 <= d < 2**53:
-            raise ValueError(f"example field 'directive' must be a non-negative integer, got {d!r}")
+            raise ValueError(f"example field 'directive' must be a non-negative integer, got {brief(d)}")
         return cls(data["state"], dict(data["features"]), data["next"], float(t), data["kind"], d)
 
 
@@ -117,7 +118,12 @@ class ExampleSet:
         return [e.to_dict() for e in self.examples]
 
     @classmethod
+    def of(cls, examples: Iterable[Example]) -> "ExampleSet":
+        """The set of ``examples``, numbering new directives after the highest one among them."""
+        examples = list(examples)
+        return cls(examples, max((e.directive for e in examples), default=0))
+
+    @classmethod
     def from_list(cls, items: Iterable[Mapping[str, Any]]) -> "ExampleSet":
         """Inverse of :meth:`to_list`."""
-        examples = [Example.from_dict(d) for d in items]
-        return cls(examples, max((e.directive for e in examples), default=0))
+        return cls.of(Example.from_dict(d) for d in items)

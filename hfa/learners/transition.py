@@ -10,7 +10,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from hfa.errors import NotFitted
+from hfa.errors import NotFitted, brief
 from hfa.learners.encoding import Encoder
 from hfa.learners.examples import Example
 from hfa.learners.tree import TransitionTree, check_params
@@ -53,9 +53,9 @@ class TransitionLearner:
     def validate(self) -> None:
         """Raise ValueError naming the first parameter outside its allowed values."""
         if not isinstance(self.stateless, bool):
-            raise ValueError(f"stateless must be a bool, got {self.stateless!r}")
+            raise ValueError(f"stateless must be a bool, got {brief(self.stateless)}")
         if self.decision not in DECISIONS:
-            raise ValueError(f"decision must be one of {DECISIONS}, got {self.decision!r}")
+            raise ValueError(f"decision must be one of {DECISIONS}, got {brief(self.decision)}")
         check_params(self.tree_params())
 
     def fit(self, examples: Sequence[Example], encoder: Encoder) -> "TransitionLearner":

@@ -8,12 +8,12 @@ gives the library an explicit, non-executable form to store.
 
 from __future__ import annotations
 
-import math
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from hfa.errors import NotFitted
+from hfa.errors import NotFitted, brief
+from hfa.features import MAX_MAGNITUDE
 
 _CONSTRAINTS = {
     "max_depth": lambda v: v is None or (isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= 64),
@@ -27,7 +27,7 @@ def check_params(params: Mapping[str, Any]) -> None:
     """Raise ValueError naming the first tree parameter outside its allowed range."""
     for name, ok in _CONSTRAINTS.items():
         if name in params and not ok(params[name]):
-            raise ValueError(f"tree parameter {name}={params[name]!r} is out of range")
+            raise ValueError(f"tree parameter {name}={brief(params[name])} is out of range")
 
 
 class TransitionTree:
@@ -116,7 +116,7 @@ class TransitionTree:
         if not classes or not all(isinstance(c, str) for c in classes):
             raise ValueError("tree.classes must be a non-empty list of state names")
         if not isinstance(n_features, int) or isinstance(n_features, bool) or not 0 <= n_features <= 10_000:
-            raise ValueError(f"tree.n_features={n_features!r} is out of range")
+            raise ValueError(f"tree.n_features={brief(n_features)} is out of range")
         if n == 0 or not (len(threshold) == len(left) == len(right) == len(proba) == n):
             raise ValueError("tree arrays feature/threshold/left/right/proba must be non-empty and of equal length")
         for i in range(n):
@@ -126,14 +126,14 @@ class TransitionTree:
             if not leaf:
                 for child, side in ((left[i], "left"), (right[i], "right")):
                     if not isinstance(child, int) or not i < child < n:
-                        raise ValueError(f"tree.{side}[{i}]={child!r}: children must come after their parent")
+                        raise ValueError(f"tree.{side}[{i}]={brief(child)}: children must come after their parent")
                 f, th = feature[i], threshold[i]
                 if not isinstance(f, int) or not 0 <= f < max(n_features, 1):
-                    raise ValueError(f"tree.feature[{i}]={f!r} is not a column index")
-                if not isinstance(th, (int, float)) or not math.isfinite(th):
-                    raise ValueError(f"tree.threshold[{i}]={th!r} is not a finite number")
+                    raise ValueError(f"tree.feature[{i}]={brief(f)} is not a column index")
+                if isinstance(th, bool) or not isinstance(th, (int, float)) or not -MAX_MAGNITUDE <= th <= MAX_MAGNITUDE:
+                    raise ValueError(f"tree.threshold[{i}]={brief(th)} is not finite, or of magnitude above {MAX_MAGNITUDE:g}")
             p = proba[i]
-            if len(p) != len(classes) or not all(isinstance(x, (int, float)) and 0 <= x <= 1 for x in p) or abs(sum(p) - 1) > 1e-6:
+            if len(p) != len(classes) or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and 0 <= x <= 1 for x in p) or abs(sum(p) - 1) > 1e-6:
                 raise ValueError(f"tree.proba[{i}] is not a distribution over {len(classes)} classes")
         tree.classes_, tree.n_features_in_ = classes, n_features
         tree.feature_, tree.threshold_ = feature, [float(t) for t in threshold]

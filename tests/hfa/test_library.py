@@ -190,7 +190,7 @@ def test_a_failing_write_leaves_the_previous_file_and_no_temporary(lib, monkeypa
         error = LibraryError
     else:
         monkeypatch.setattr(os, victim, boom)
-        error = OSError
+        error = LibraryError  # naming the file: the command line shows one line, not a traceback
     with pytest.raises(error):
         lib.save(trivial(WalkForward(), "walk2"))
     monkeypatch.undo()
@@ -304,7 +304,7 @@ BAD = {
     "negative directive": (lambda text, doc: json.dumps(_set(doc, (*A, "examples", 0, "directive"), -1)), ["examples[0]", "directive"]),
     "overflowing number": (lambda text, doc: json.dumps(doc).replace('"time_s": 0.0', '"time_s": 1e999', 1), ["examples[0]", "time_s"]),
     "huge integer": (lambda text, doc: json.dumps(doc).replace('"directive": 1', '"directive": 1' + "0" * 5000, 1),
-                     ["not a valid JSON document"]),
+                     ["examples[0]", "'directive'"]),
     "NaN": (lambda text, doc: json.dumps(doc).replace('"time_s": 0.0', '"time_s": NaN', 1), ["NaN is not a number JSON allows"]),
     "tree threshold": (lambda text, doc: json.dumps(_set(doc, (*TREE, "threshold", 0), 12345.5)).replace("12345.5", "1e999"),
                        ["trees.start", "threshold[0]=inf"]),
