@@ -303,12 +303,12 @@ class Library:
 
     @contextmanager
     def _locked(self) -> Iterator[None]:
-        target = write_target(self.path)
-        if target.is_dir():
-            raise LibraryError(f"{self.path}: is a folder, not a library file")
-        if len(target.name.encode("utf-8", "surrogatepass")) > NAME_MAX:
+        if len(self.path.name.encode("utf-8", "surrogatepass")) > NAME_MAX:
             raise LibraryError(f"{self.path}: the file name is longer than {NAME_MAX} bytes, more than file systems allow")
         try:
+            target = write_target(self.path)
+            if target.is_dir():
+                raise LibraryError(f"{self.path}: is a folder, not a library file")
             target.parent.mkdir(parents=True, exist_ok=True)
             lock = open(sibling(target, ".lock"), "w")
         except OSError as exc:

@@ -18,11 +18,12 @@ import os
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
-from hfa.files import loads_strict, write_atomic
+from hfa.errors import brief
+from hfa.files import check_path, loads_strict, write_atomic
 from hfa.world import World
 from teleop import worlds
 from teleop.errors import DemoError, Error
-from teleop.events import BEGIN_FIELDS, check_begin, check_event, check_name, examples_digest, state_names
+from teleop.events import BEGIN_FIELDS, check_begin, check_event, check_name, check_tick, declared_features, examples_digest, state_names
 from teleop.session import Session
 
 FORMAT = "hfa-demo"
@@ -63,18 +64,21 @@ def from_journals(paths: Sequence[str | os.PathLike], *, note: str = "") -> dict
 def write(path: str | os.PathLike, demo: Mapping[str, Any]) -> None:
     """Write a demonstration atomically (it is checked first)."""
     check(demo, str(path))
-    write_atomic(Path(path), json.dumps(demo, indent=1, allow_nan=False) + "\n")
+    try:
+        write_atomic(check_path(path, "demonstration"), json.dumps(demo, indent=1, allow_nan=False) + "\n")
+    except (OSError, ValueError) as exc:
+        raise DemoError(f"{path}: cannot be written: {exc}") from None
 
 
 def load(path: str | os.PathLike) -> dict[str, Any]:
     """Read and validate a demonstration file; :class:`DemoError` names the file, field and value."""
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
+        text = check_path(path, "demonstration").read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
         raise DemoError(f"{path}: cannot be read: {exc}") from None
     try:
         doc = loads_strict(text)
-    except (ValueError, RecursionError) as exc:
+    except ValueError as exc:
         raise DemoError(f"{path}: not a valid JSON document: {exc}") from None
     return check(doc, str(path))
 
@@ -92,12 +96,12 @@ def _check(doc: Any) -> dict[str, Any]:
         raise ValueError("the top level must be an object")
     if doc.get("format") != FORMAT or doc.get("format_version") != FORMAT_VERSION:
         raise ValueError(f"format/format_version: this toolkit reads {FORMAT!r} version {FORMAT_VERSION}, "
-                         f"the file says {doc.get('format')!r} version {doc.get('format_version')!r}")
+                         f"the file says {brief(doc.get('format'))} version {brief(doc.get('format_version'))}")
     unknown = set(doc) - {"format", "format_version", "world", "note", "phases"}
     if unknown:
-        raise ValueError(f"unknown top-level fields {sorted(unknown)}")
+        raise ValueError(f"unknown top-level fields {brief(sorted(unknown))}")
     if not isinstance(doc.get("note", ""), str):
-        raise ValueError(f"note: must be a string, got {doc['note']!r}")
+        raise ValueError(f"note: must be a string, got {brief(doc['note'])}")
     world = worlds.check_spec(doc.get("world"), "world")
     phases = doc.get("phases")
     if not isinstance(phases, list) or not phases:
@@ -109,23 +113,23 @@ def _check(doc: Any) -> dict[str, Any]:
         missing = [k for k in PHASE_FIELDS if k not in phase]
         unknown = set(phase) - set(PHASE_FIELDS)
         if missing or unknown:
-            raise ValueError(f"{where}: missing fields {missing}, unknown fields {sorted(unknown)}")
+            raise ValueError(f"{where}: missing fields {missing}, unknown fields {brief(sorted(unknown))}")
         check_begin({**{k: phase[k] for k in BEGIN_FIELDS if k != "world"}, "world": world}, where)
         events = phase["events"]
         if not isinstance(events, list) or len(events) > 1_000_000:
             raise ValueError(f"{where}.events: must be a list")
-        states, tick = state_names(phase), 0
+        states, features, tick = state_names(phase), declared_features(phase), 0
         for j, event in enumerate(events):
-            tick = check_event(event, f"{where}.events[{j}]", states, tick)["tick"]
-        for key in ("end_tick", "n_examples"):
-            value = phase[key]
-            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-                raise ValueError(f"{where}.{key}: {value!r} is not a whole number >= 0")
+            tick = check_event(event, f"{where}.events[{j}]", states, features, tick)["tick"]
+        check_tick(phase["end_tick"], f"{where}.end_tick")
+        value = phase["n_examples"]
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise ValueError(f"{where}.n_examples: {brief(value)} is not a whole number >= 0")
         if phase["end_tick"] < tick:
             raise ValueError(f"{where}.end_tick: {phase['end_tick']} is before the last event's tick {tick}")
         digest = phase["examples_sha256"]
         if not isinstance(digest, str) or len(digest) != 64 or set(digest) - set("0123456789abcdef"):
-            raise ValueError(f"{where}.examples_sha256: {digest!r} is not a SHA-256 hex digest")
+            raise ValueError(f"{where}.examples_sha256: {brief(digest)} is not a SHA-256 hex digest")
     return doc
 
 

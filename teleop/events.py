@@ -14,8 +14,9 @@ from typing import Any, Mapping
 
 from hfa.automaton import FLAGS, START
 from hfa.behaviors.atomic import ATOMIC
-from hfa.errors import Error
-from hfa.features import Feature
+from hfa.errors import Error, brief, cut
+from hfa.features import DONE, FAILED, Feature, check_vector
+from hfa.files import check_path
 from hfa.learners.examples import Example
 from hfa.learners.transition import TransitionLearner
 from teleop.worlds import check_spec, check_start
@@ -35,6 +36,9 @@ _FIELDS = {
 _OPTIONAL = {"direct": {"examples"}, "undo": {"removed"}}
 BEGIN_FIELDS = ("name", "states", "features", "learner", "examples", "uses", "seed", "start", "world")
 MAX_EVENTS = 1_000_000
+MAX_TICKS = 100_000
+"""The most ticks a session may run (2 h 47 min at the default tick of 0.1 s). Records and
+demonstrations may not ask for later ticks, so replaying or resuming any file ends (issue 14)."""
 
 
 def jsonable(value: Any) -> Any:
@@ -64,24 +68,30 @@ def entry_digest(entry: Mapping[str, Any]) -> str:
     return hashlib.sha256(json.dumps(taught, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
 
 
-def _int(value: Any, where: str, low: int = 0) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or not low <= value < 2**53:
-        raise ValueError(f"{where}: {value!r} is not a whole number >= {low}")
+def _int(value: Any, where: str, low: int = 0, high: int = 2**53) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+        raise ValueError(f"{where}: {brief(value)} is not a whole number from {low} to {high}")
     return value
 
 
-def _examples(value: Any, where: str, states: tuple[str, ...]) -> list[dict[str, Any]]:
+def check_tick(value: Any, where: str) -> int:
+    """A session tick: a whole number from 0 to :data:`MAX_TICKS`; ValueError names the place."""
+    return _int(value, where, 0, MAX_TICKS)
+
+
+def _examples(value: Any, where: str, states: tuple[str, ...], features: tuple[Feature, ...]) -> list[dict[str, Any]]:
     if not isinstance(value, list):
         raise ValueError(f"{where}: must be a list of examples, got {type(value).__name__}")
     out = []
     for i, raw in enumerate(value):
         try:
             e = Example.from_dict(raw)
+            check_vector(features, e.features)
         except ValueError as exc:
             raise ValueError(f"{where}[{i}]: {exc}") from None
         for s in (e.state, e.next_state):
             if s not in states:
-                raise ValueError(f"{where}[{i}]: names unknown state {s!r}; states: {list(states)}")
+                raise ValueError(f"{where}[{i}]: names unknown state {brief(s)}; states: {brief(list(states))}")
         out.append(e.to_dict())
     return out
 
@@ -91,11 +101,26 @@ def state_names(begin: Mapping[str, Any]) -> tuple[str, ...]:
     return (START, *begin["states"], *FLAGS)
 
 
+def declared_features(begin: Mapping[str, Any]) -> tuple[Feature, ...]:
+    """The feature vector every example of this (checked) session holds: its features, then done and failed."""
+    return (*(Feature.from_dict(f) for f in begin["features"]), DONE, FAILED)
+
+
+def check_library(value: Any, where: str) -> str | None:
+    """A record's ``library``: None or a usable path; ValueError names the place."""
+    if value is None:
+        return None
+    if not isinstance(value, str):
+        raise ValueError(f"{where}: must be a path or null, got {brief(value)}")
+    check_path(value, where)
+    return value
+
+
 def check_name(name: Any, where: str) -> str:
     """An automaton name a session may save under: a non-empty string without surrounding
     spaces that is not a reserved state name; ValueError names the place and the value."""
     if not isinstance(name, str) or not name or name != name.strip() or name in (START, *FLAGS):
-        raise ValueError(f"{where}: {name!r} is not a valid automaton name")
+        raise ValueError(f"{where}: {brief(name)} is not a valid automaton name")
     return name
 
 
@@ -112,64 +137,75 @@ def check_begin(begin: Any, where: str) -> dict[str, Any]:
     if not isinstance(states, Mapping) or not states:
         raise ValueError(f"{where}.states: must be a non-empty object of state name -> behaviour")
     for s, ref in states.items():
-        if s in (START, *FLAGS):
-            raise ValueError(f"{where}.states.{s}: the name is reserved")
+        if not isinstance(s, str) or not s or s in (START, *FLAGS):
+            raise ValueError(f"{where}.states.{cut(str(s))}: the name is empty or reserved")
         if not isinstance(ref, Mapping) or len(ref) != 1 or next(iter(ref)) not in ("atomic", "automaton") or not isinstance(next(iter(ref.values())), str):
-            raise ValueError(f'{where}.states.{s}: must be {{"atomic": NAME}} or {{"automaton": NAME}}, got {ref!r}')
+            raise ValueError(f'{where}.states.{cut(s)}: must be {{"atomic": NAME}} or {{"automaton": NAME}}, got {brief(ref)}')
         if "atomic" in ref and ref["atomic"] not in ATOMIC:
-            raise ValueError(f"{where}.states.{s}.atomic: unknown atomic behaviour {ref['atomic']!r}; known: {sorted(ATOMIC)}")
+            raise ValueError(f"{where}.states.{cut(s)}.atomic: unknown atomic behaviour {brief(ref['atomic'])}; known: {sorted(ATOMIC)}")
     if not isinstance(begin["features"], list):
         raise ValueError(f"{where}.features: must be a list of feature declarations")
+    names = set()
     for i, raw in enumerate(begin["features"]):
         try:
-            Feature.from_dict(raw)
+            feature = Feature.from_dict(raw)
         except Error as exc:
             raise ValueError(f"{where}.features[{i}]: {exc}") from None
+        if feature.name in names or feature.name in FLAGS:
+            raise ValueError(f"{where}.features[{i}].name: {brief(feature.name)} is repeated or reserved")
+        names.add(feature.name)
     learner = begin["learner"]
     if not isinstance(learner, Mapping) or set(learner) - set(TransitionLearner().get_params()):
-        raise ValueError(f"{where}.learner: must be an object with keys among {sorted(TransitionLearner().get_params())}, got {learner!r}")
+        raise ValueError(f"{where}.learner: must be an object with keys among {sorted(TransitionLearner().get_params())}, got {brief(learner)}")
     try:
         TransitionLearner(**learner).validate()
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{where}.learner: {exc}") from None
-    _examples(begin["examples"], f"{where}.examples", state_names(begin))
+    _examples(begin["examples"], f"{where}.examples", state_names(begin), declared_features(begin))
     uses = begin["uses"]
     if not isinstance(uses, Mapping) or not all(isinstance(v, str) and len(v) == 64 for v in uses.values()):
-        raise ValueError(f"{where}.uses: must map automaton names to SHA-256 digests, got {uses!r}")
+        raise ValueError(f"{where}.uses: must map automaton names to SHA-256 digests, got {brief(uses)}")
     _int(begin["seed"], f"{where}.seed")
     check_start(begin["start"], f"{where}.start")
     if begin["world"] is not None:
         check_spec(begin["world"], f"{where}.world")
+    check_library(begin.get("library"), f"{where}.library")
     return dict(begin)
 
 
-def check_event(event: Any, where: str, states: tuple[str, ...], after_tick: int = 0) -> dict[str, Any]:
-    """Validate one directive record; ticks must not go backwards. ValueError names the field and value."""
+def check_event(event: Any, where: str, states: tuple[str, ...], features: tuple[Feature, ...], after_tick: int = 0) -> dict[str, Any]:
+    """Validate one directive record; ticks must not go backwards. ValueError names the field and value.
+
+    ``features`` (:func:`declared_features`) are what the examples the record carries must hold.
+    """
     if not isinstance(event, Mapping):
         raise ValueError(f"{where}: must be an object")
     op = event.get("op")
     if op not in OPS:
-        raise ValueError(f"{where}.op: must be one of {list(OPS)}, got {op!r}")
+        raise ValueError(f"{where}.op: must be one of {list(OPS)}, got {brief(op)}")
     fields = _FIELDS[op]
     missing = fields - _OPTIONAL.get(op, set()) - set(event)
     unknown = set(event) - fields - {"op", "tick", "seq", "library"}
     if missing or unknown:
-        raise ValueError(f"{where}: a {op!r} record needs {sorted(fields)}; missing {sorted(missing)}, unknown {sorted(unknown)}")
-    tick = _int(event.get("tick"), f"{where}.tick")
+        raise ValueError(f"{where}: a {op!r} record needs {sorted(fields)}; missing {sorted(missing)}, unknown {brief(sorted(unknown))}")
+    tick = check_tick(event.get("tick"), f"{where}.tick")
+    check_library(event.get("library"), f"{where}.library")
     if tick < after_tick:
         raise ValueError(f"{where}.tick: {tick} is before the previous record's tick {after_tick}")
     if op == "reset":
         _int(event["seed"], f"{where}.seed")
         check_start(event["start"], f"{where}.start")
     elif op == "direct":
-        if event["state"] not in states:
-            raise ValueError(f"{where}.state: {event['state']!r} is not a state; states: {list(states)}")
+        if not isinstance(event["state"], str) or event["state"] not in states:
+            raise ValueError(f"{where}.state: {brief(event['state'])} is not a state; states: {brief(list(states))}")
         if "examples" in event:
-            _examples(event["examples"], f"{where}.examples", states)
+            _examples(event["examples"], f"{where}.examples", states, features)
     elif op == "undo":
-        _int(event["k"], f"{where}.k")
+        _int(event["k"], f"{where}.k", 0, MAX_EVENTS)
+        if "removed" in event:
+            _int(event["removed"], f"{where}.removed")
     elif op == "forget":
-        _examples(event["examples"], f"{where}.examples", states)
+        _examples(event["examples"], f"{where}.examples", states, features)
     elif op == "save":
         check_name(event["name"], f"{where}.name")
     return dict(event)

@@ -17,10 +17,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from hfa.files import loads_strict
+from hfa.errors import brief
+from hfa.files import check_path, loads_strict
 from hfa.world import World
 from teleop.errors import Error, JournalError
-from teleop.events import check_begin, check_event, state_names
+from teleop.events import check_begin, check_event, declared_features, state_names
 from teleop.session import Session
 
 FORMAT = "hfa-teleop-journal"
@@ -36,12 +37,14 @@ class Journal:
     """
 
     def __init__(self, path: str | os.PathLike, *, append: bool = False, next_seq: int = 0) -> None:
-        self.path = Path(path)
+        self.path = _path(path)
         flags = os.O_WRONLY | os.O_APPEND | (0 if append else os.O_CREAT | os.O_EXCL)
         try:
             self._fd: int | None = os.open(self.path, flags, 0o644)
         except FileExistsError:
             raise JournalError(f"{self.path}: a journal already exists there; resume it or choose another path") from None
+        except OSError as exc:
+            raise JournalError(f"{self.path}: cannot be opened for writing: {exc}") from None
         if not append:
             dir_fd = os.open(self.path.parent, os.O_RDONLY)
             try:
@@ -70,6 +73,13 @@ class Journal:
             self._fd = None
 
 
+def _path(path: str | os.PathLike) -> Path:
+    try:
+        return check_path(path, "journal")
+    except ValueError as exc:
+        raise JournalError(str(exc)) from None
+
+
 @dataclass(frozen=True)
 class JournalContents:
     """A journal as read: the begin record, the directive records, and what was cut off the end."""
@@ -83,7 +93,7 @@ class JournalContents:
 
 def read(path: str | os.PathLike) -> JournalContents:
     """Read and validate a journal; a half-written last line is skipped and reported, not an error."""
-    path = Path(path)
+    path = _path(path)
     try:
         data = path.read_bytes()
     except OSError as exc:
@@ -102,7 +112,7 @@ def read(path: str | os.PathLike) -> JournalContents:
             record = loads_strict(raw.decode("utf-8"))
             if not isinstance(record, dict):
                 raise ValueError("a line must hold one JSON object")
-        except (ValueError, UnicodeDecodeError) as exc:
+        except ValueError as exc:  # UnicodeDecodeError, and nesting too deep, are ValueErrors
             if last:
                 skipped_line, skipped_bytes = number, len(raw)
                 break
@@ -119,14 +129,14 @@ def read(path: str | os.PathLike) -> JournalContents:
         begin = check_begin(begin, f"{path}:1")
     except ValueError as exc:
         raise JournalError(str(exc)) from None
-    states, tick, records = state_names(begin), 0, []
+    states, features, tick, records = state_names(begin), declared_features(begin), 0, []
     for number, record in enumerate(parsed, start=1):
         if record.get("seq") != number - 1:
             raise JournalError(f"{path}:{number}.seq: expected {number - 1}, got {record.get('seq')!r} (lines lost or reordered)")
         if number == 1:
             continue
         try:
-            record = check_event(record, f"{path}:{number}", states, tick)
+            record = check_event(record, f"{path}:{number}", states, features, tick)
         except ValueError as exc:
             raise JournalError(str(exc)) from None
         tick = record["tick"]
@@ -155,13 +165,19 @@ def resume(path: str | os.PathLike, *, world: World | None = None, library: str 
     Args:
         path: The journal.
         world: The world to replay in (default: built from the journal's world spec).
-        library: The library (default: the one the journal names).
+        library: The library (default: the one the journal names, if that is an existing file or
+            lies in the journal's folder: a journal from elsewhere must not decide where this
+            process writes, or make folders).
 
     Raises:
         JournalError: the journal is corrupt, or replaying it does not give the examples it holds.
     """
-    path = Path(path)
+    path = _path(path)
     contents = read(path)
+    recorded = contents.begin.get("library")
+    if library is None and recorded is not None and not (Path(recorded).is_file() or Path(recorded).resolve().parent == path.resolve().parent):
+        raise JournalError(f"{path}:1.library: the journal names the library {brief(recorded)}, which is neither an existing file "
+                           "nor in the journal's folder; pass the library to resume into explicitly")
     if contents.skipped_line is not None:
         with open(path, "r+b") as f:
             f.truncate(contents.good_bytes)

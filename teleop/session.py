@@ -26,21 +26,23 @@ from __future__ import annotations
 
 import threading
 from collections import deque
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Sequence
 
 from hfa.automaton import Automaton
 from hfa.behaviors.atomic import ATOMIC, make_atomic
-from hfa.features import Feature
+from hfa.errors import brief
+from hfa.features import Feature, check_vector
 from hfa.learners.blame import blame as blame_examples
 from hfa.learners.examples import Example, ExampleSet
 from hfa.learners.transition import TransitionLearner
-from hfa.library import Library
+from hfa.library import Library, entry_version
 from hfa.training import Trainer
 from hfa.world import World
 from teleop import worlds
 from teleop.errors import ReplayDiverged, SessionError
-from teleop.events import check_begin, check_name, entry_digest, examples_digest, jsonable
+from teleop.events import MAX_TICKS, check_begin, check_name, entry_digest, examples_digest, jsonable
 
 Observer = Callable[[dict], None]
 HISTORY_TICKS = 64
@@ -94,7 +96,7 @@ class Session:
             raise SessionError("states: choose at least one behaviour")
         self._lock = threading.RLock()
         self.world = world
-        self.library = Path(library) if library is not None else None
+        self.library = Library(library).path if library is not None else None
         refs = {s: _state_ref(s, ref) for s, ref in states.items()}
         declared = {f.name: f for f in world.features}
         chosen = []
@@ -111,23 +113,29 @@ class Session:
                 continue
             if self.library is None:
                 raise SessionError(f"state {s!r} is the automaton {target!r}, but the session has no library")
-            lib = Library(self.library)
-            behaviours[s] = lib.load(target)
-            uses[target] = entry_digest(lib.entry(target))
+            behaviours[s], entry = Library(self.library).load_with_entry(target)  # one read: the digest is the automaton's
+            uses[target] = entry_digest(entry)
         learner = dict(learner or {})
         try:
             model = TransitionLearner(**learner)
             model.validate()
         except (TypeError, ValueError) as exc:
             raise SessionError(f"learner: {exc}") from None
-        self.automaton = Automaton(name, behaviours, chosen, learner=model)
-        self.automaton.examples = ExampleSet.from_list(jsonable(list(examples)))
-        self._begin = check_begin({
-            "op": "begin", "name": name, "states": refs, "features": [f.to_dict() for f in chosen],
-            "learner": model.get_params(), "examples": self.automaton.examples.to_list(), "uses": uses,
-            "seed": seed, "start": worlds.check_start(start), "world": dict(world_spec) if world_spec else None,
-            "library": str(self.library) if self.library else None,
-        }, "session")
+        try:
+            self.automaton = Automaton(name, behaviours, chosen, learner=model)
+            self.automaton.examples = ExampleSet.of(replace(e, features=check_vector(self.automaton.features, e.features))
+                                                    for e in ExampleSet.from_list(examples))
+        except ValueError as exc:  # DefinitionError, FeatureError, a malformed example
+            raise SessionError(f"session {brief(name)}: {exc}") from None
+        try:
+            self._begin = check_begin({
+                "op": "begin", "name": name, "states": refs, "features": [f.to_dict() for f in chosen],
+                "learner": model.get_params(), "examples": self.automaton.examples.to_list(), "uses": uses,
+                "seed": seed, "start": worlds.check_start(start), "world": dict(world_spec) if world_spec else None,
+                "library": str(self.library) if self.library else None,
+            }, "session")
+        except ValueError as exc:
+            raise SessionError(str(exc)) from None
         worlds.reset(world, seed=seed, start=start)
         self.trainer = Trainer(self.automaton, world)
         self.tick = 0
@@ -157,8 +165,10 @@ class Session:
         states = {s: v["behavior"] for s, v in entry["states"].items()}
         states.update(add_states or {})
         features = [Feature.from_dict(f) for f in entry["features"]]
-        return cls(world, name=name, states=states, features=features, library=library, learner=entry["learner"],
-                   examples=entry["examples"], **kwargs)
+        session = cls(world, name=name, states=states, features=features, library=library, learner=entry["learner"],
+                      examples=entry["examples"], **kwargs)
+        session.automaton.library_version = entry_version(entry)  # a save refuses to replace a newer one
+        return session
 
     @classmethod
     def from_begin(cls, begin: Mapping[str, Any], *, world: World | None = None, library: str | Path | None = None,
@@ -167,23 +177,35 @@ class Session:
 
         Raises :class:`SessionError` if a sub-automaton in the library is not the version recorded.
         """
-        begin = check_begin(begin, "begin")
+        try:
+            begin = check_begin(begin, "begin")
+        except ValueError as exc:
+            raise SessionError(str(exc)) from None
         library = library if library is not None else begin.get("library")
-        for name, digest in begin["uses"].items():
-            if library is None:
-                raise SessionError(f"the session uses the automaton {name!r}; give the library that holds it")
-            found = entry_digest(Library(library).entry(name))
-            if found != digest:
-                raise SessionError(f"{library}: automaton {name!r} is not the version the session used (digest {found[:12]}, recorded {digest[:12]})")
+        if begin["uses"] and library is None:
+            raise SessionError(f"the session uses the automata {brief(sorted(begin['uses']))}; give the library that holds them")
         owns = world is None
         if owns:
             if begin["world"] is None:
                 raise SessionError("the record names no world kind; pass the world to rebuild the session in")
             world = worlds.make_world(begin["world"])
-        session = cls(world, name=begin["name"], states=begin["states"], features=[Feature.from_dict(f) for f in begin["features"]],
-                      library=library, learner=begin["learner"], examples=begin["examples"], seed=begin["seed"],
-                      start=begin["start"], world_spec=begin["world"], observers=observers)
+        try:
+            session = cls(world, name=begin["name"], states=begin["states"], features=[Feature.from_dict(f) for f in begin["features"]],
+                          library=library, learner=begin["learner"], examples=begin["examples"], seed=begin["seed"],
+                          start=begin["start"], world_spec=begin["world"])
+            # Compared with what the session itself loaded, so the digests and the automata are one read.
+            for name, digest in begin["uses"].items():
+                found = session._begin["uses"].get(name)
+                if found != digest:
+                    raise SessionError(f"{library}: automaton {brief(name)} is not the version the session used "
+                                       f"(digest {str(found)[:12]}, recorded {digest[:12]})")
+        except BaseException:
+            if owns:
+                worlds.close(world)
+            raise
         session._owns_world = owns
+        for observer in observers:
+            session.subscribe(observer, past=True)
         return session
 
     # -- observers -------------------------------------------------------------------------------
@@ -343,13 +365,15 @@ class Session:
         """Save under ``name`` (default: the current one), replacing what the library has."""
         if self.library is None:
             raise SessionError(f"cannot save {self.name!r}: the session has no library")
-        old = self.name
+        old, version = self.name, self.automaton.library_version
         self.automaton.name = old if name is None else self._valid_name(name)
+        if self.automaton.name != old:
+            self.automaton.library_version = None  # the version was the old name's entry
         try:
             self.automaton.fit()
             Library(self.library).save(self.automaton)
         except BaseException:
-            self.automaton.name = old
+            self.automaton.name, self.automaton.library_version = old, version
             raise
         self._emit("save", name=self.name, library=str(self.library))
 
@@ -363,6 +387,11 @@ class Session:
     def step(self, n: int = 1) -> None:
         """Advance ``n`` ticks: pulse the active behaviour (the automaton chooses first when testing)."""
         with self._lock:
+            if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+                raise SessionError(f"step needs a non-negative whole number of ticks, got {brief(n)}")
+            if self.tick + n > MAX_TICKS:
+                raise SessionError(f"session {brief(self.name)} would run past its limit of {MAX_TICKS} ticks "
+                                   f"(tick {self.tick} + {n}); save it and start a new session")
             for _ in range(n):
                 self._step()
 
@@ -391,6 +420,8 @@ class Session:
         """
         with self._lock:
             tick = record["tick"]
+            if isinstance(tick, bool) or not isinstance(tick, int) or tick > MAX_TICKS:
+                raise SessionError(f"record tick {brief(tick)} is not a whole number of at most {MAX_TICKS}")
             if tick < self.tick:
                 raise ReplayDiverged(f"record at tick {tick} comes after the session's tick {self.tick}")
             self.step(tick - self.tick)

@@ -14,8 +14,8 @@ from hypothesis import strategies as st
 
 from hfa import START, Automaton, FeatureUse, State, Trainer, boolean, categorical, continuous, toroidal, trivial
 from hfa.behaviors import Stop, TurnLeft, TurnRight, WalkForward
-from hfa.errors import LibraryError, RecursionRefused
-from hfa.library import FORMAT_VERSION, Library, parse
+from hfa.errors import LibraryError, RecursionRefused, SaveConflict
+from hfa.library import FORMAT_VERSION, MAX_DEPTH, Library, parse
 from hfa.learners import TransitionLearner
 from hfa.testing import ScriptedBehaviour, ScriptedWorld
 
@@ -459,3 +459,158 @@ def test_property_library_graphs_with_a_cycle_are_always_refused(data):
         automata[f"a{i}"] = {"states": states or {"walk": {"behavior": {"atomic": "walk_forward"}}}}
     with pytest.raises(LibraryError, match=r"recursion refused, cycle (a\d+)( -> a\d+)* -> \1$"):
         parse(json.dumps({"format_version": 1, "automata": automata}), "graph.json")
+
+
+# -- lost updates (issue 14, item 1) ---------------------------------------------------------
+RETRAIN = textwrap.dedent("""
+    import sys
+    from hfa import START
+    from hfa.library import Library
+    lib = Library(sys.argv[1])
+    sub = lib.load("approach")
+    sub.examples.record(START, "left", {"ball_x": 1.0, "heading": 0.5, "colour": "red", "seen": True, "distance_to(to=$thing)": 1.0,
+                                        "done": False, "failed": False}, time_s=99.0)
+    lib.save(sub.fit())
+""")
+
+
+def _retrain_in_another_process(lib):
+    proc = subprocess.run([sys.executable, "-c", RETRAIN, str(lib.path)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_saving_a_hierarchy_keeps_a_sub_automaton_another_process_retrained_meanwhile(lib):
+    top = lib.load("fetch")  # process A holds fetch, with approach inside
+    _retrain_in_another_process(lib)  # process B retrains approach and saves it
+    retrained = lib.entry("approach")
+    top.examples.record("halt", "go", {"seen": True, **IDLE}, time_s=2.0)
+    lib.save(top.fit())
+    assert lib.entry("approach") == retrained
+    assert len(lib.entry("fetch")["examples"]) == 6
+    assert lib.load("fetch").states["go"].behavior.examples.examples[-1].time_s == 99.0
+
+
+def test_saving_an_automaton_changed_here_and_in_another_process_is_refused_unless_asked(lib):
+    mine = lib.load("approach")
+    mine.examples.undo(1)
+    _retrain_in_another_process(lib)
+    theirs = lib.entry("approach")
+    with pytest.raises(SaveConflict, match="'approach'.*changed in the file since this process read it"):
+        lib.save(mine.fit())
+    assert lib.entry("approach") == theirs
+    lib.save(mine, overwrite=True)
+    assert lib.entry("approach")["examples"] == mine.examples.to_list()
+
+
+def test_a_sub_automaton_changed_here_and_in_another_process_is_refused_with_its_name(lib):
+    top = lib.load("fetch")
+    top.states["go"].behavior.examples.undo(1)
+    _retrain_in_another_process(lib)
+    with pytest.raises(SaveConflict, match="approach"):
+        lib.save(top)
+
+
+def test_saving_twice_from_one_process_is_no_conflict(lib):
+    mine = lib.load("approach")
+    for _ in range(2):
+        mine.examples.undo(1)
+        lib.save(mine.fit())
+    assert lib.entry("approach")["examples"] == mine.examples.to_list()
+
+
+def test_load_with_entry_gives_the_entry_the_automaton_was_built_from(lib):
+    auto, entry = lib.load_with_entry("approach")
+    assert entry == lib.entry("approach") and auto.examples.to_list() == entry["examples"]
+
+
+# -- linear validation, depth, paths and side effects (issue 14, items 2, 5, 9, 10) -------------
+def layered(n_automata, width=50, uses=3):
+    """A library document of ``n_automata`` in layers of ``width``, each using ``uses`` of the layer below."""
+    automata = {}
+    for i in range(n_automata):
+        layer, below = divmod(i, width)[0], []
+        if layer:
+            below = [f"a{(layer - 1) * width + (i + k) % width}" for k in range(uses)]
+        states = {f"s{k}": {"behavior": {"automaton": b}} for k, b in enumerate(below)} or {"walk": {"behavior": {"atomic": "walk_forward"}}}
+        automata[f"a{i}"] = {"states": states, "features": [{"name": "x", "kind": "continuous"}]}
+    return {"format_version": 1, "automata": automata}
+
+
+def test_validating_a_thousand_automata_takes_under_a_second(tmp_path):
+    import time
+    path = tmp_path / "big.json"
+    path.write_text(json.dumps(layered(1000)))
+    t0 = time.process_time()
+    assert len(Library(path).names()) == 1000
+    assert time.process_time() - t0 < 1.0
+
+
+def test_a_chain_deeper_than_the_limit_is_refused_without_recursion_error(tmp_path):
+    automata = {f"a{i}": {"states": {"s": {"behavior": {"automaton": f"a{i + 1}"}}}} for i in range(999)}
+    automata["a999"] = {"states": {"walk": {"behavior": {"atomic": "walk_forward"}}}}
+    path = tmp_path / "chain.json"
+    path.write_text(json.dumps({"format_version": 1, "automata": automata}))
+    with pytest.raises(LibraryError, match=f"nested .* deep; at most {MAX_DEPTH} levels"):
+        Library(path).names()
+
+
+def test_a_chain_at_the_depth_limit_loads_and_runs(tmp_path):
+    automata = {f"a{i}": {"states": {"s": {"behavior": {"automaton": f"a{i + 1}"}}},
+                          "examples": [{"state": "start", "features": IDLE, "next": "s", "time_s": 0.0, "kind": "directive", "directive": 1}]}
+                for i in range(MAX_DEPTH - 1)}
+    automata[f"a{MAX_DEPTH - 1}"] = {"states": {"walk": {"behavior": {"atomic": "walk_forward"}}}}
+    path = tmp_path / "chain.json"
+    path.write_text(json.dumps({"format_version": 1, "automata": automata}))
+    top = Library(path).load("a0")
+    world = ScriptedWorld()
+    top.start(world)
+    for _ in range(3):
+        top.pulse(world)
+
+
+def test_saving_keeps_the_file_mode_and_writes_through_a_symbolic_link(lib, tmp_path):
+    os.chmod(lib.path, 0o664)
+    link = tmp_path / "link.json"
+    link.symlink_to(lib.path)
+    Library(link).save(trivial(WalkForward(), "walk2"))
+    assert link.is_symlink() and "walk2" in lib.names()
+    assert os.stat(lib.path).st_mode & 0o777 == 0o664
+
+
+def test_a_temporary_file_left_by_a_killed_save_is_removed_by_the_next_save(lib):
+    proc = subprocess.run([sys.executable, "-c", CRASH, str(lib.path), "replace"], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == -9
+    assert len(list(lib.path.parent.glob(".lib.json.*.tmp"))) == 1
+    lib.save(trivial(WalkForward(), "walk3"))
+    assert sorted(p.name for p in lib.path.parent.iterdir()) == ["lib.json", "lib.json.lock"]
+
+
+@pytest.mark.parametrize("name_length", [252, 255, 300])
+def test_long_file_names_save_or_are_refused_with_library_error(tmp_path, name_length):
+    path = tmp_path / ("n" * (name_length - 5) + ".json")
+    if name_length <= 255:
+        Library(path).save(trivial(WalkForward(), "walk"))
+        assert Library(path).names() == ["walk"]
+    else:
+        with pytest.raises(LibraryError, match="longer than 255 bytes"):
+            Library(path).save(trivial(WalkForward(), "walk"))
+        with pytest.raises(LibraryError, match="cannot be read"):
+            Library(path).names()
+
+
+def test_a_folder_empty_or_nul_path_is_refused_with_library_error(tmp_path):
+    with pytest.raises(LibraryError, match="is a folder"):
+        Library(tmp_path).save(trivial(WalkForward(), "walk"))
+    assert not (tmp_path.parent / (tmp_path.name + ".lock")).exists()
+    for bad in ("", "a\0b"):
+        with pytest.raises(LibraryError, match="not a usable path"):
+            Library(bad)
+
+
+def test_a_refusal_cuts_a_huge_value(tmp_path):
+    path = tmp_path / "lib.json"
+    name = "x" * 5_000_000
+    path.write_text(json.dumps({"format_version": 1, "automata": {"a": {"states": {"s": {"behavior": {"atomic": name}}}}}}))
+    with pytest.raises(LibraryError) as info:
+        Library(path).names()
+    assert len(str(info.value)) < 1000 and "5000000 characters" in str(info.value)

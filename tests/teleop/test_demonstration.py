@@ -73,7 +73,7 @@ def _write(tmp_path, doc):
     (lambda d: d["world"].update(kind="mars"), r"world.kind: must be one of \['toy', 'humanoid'\], got 'mars'"),
     (lambda d: d["phases"][0]["events"][3].update(state="fly"), r"phases\[0\].events\[3\].state: 'fly' is not a state"),
     (lambda d: d["phases"][0]["events"][3].update(tick=-1), r"phases\[0\].events\[3\].tick: -1 is not a whole number"),
-    (lambda d: d["phases"][0]["events"][2].update(tick=10**6), r"phases\[0\].events\[3\].tick: .* is before the previous record's tick"),
+    (lambda d: d["phases"][0]["events"][2].update(tick=10**5), r"phases\[0\].events\[3\].tick: .* is before the previous record's tick"),
     (lambda d: d["phases"][0]["states"].update(left={"atomic": "fly"}), r"phases\[0\].states.left.atomic: unknown atomic behaviour 'fly'"),
     (lambda d: d["phases"][0].update(start=[9, 9, 0]), r"phases\[0\].start: start: \(9.0, 9.0\) is off the field"),
     (lambda d: d["phases"][0].pop("seed"), r"phases\[0\]: missing fields \['seed'\]"),
