@@ -13,6 +13,17 @@ from importlib.metadata import entry_points
 from hfa.errors import Error
 
 
+MAX_MESSAGE = 2000
+"""The longest error line the command prints; the head names the file and the place."""
+
+
+def printable(text: str, *, limit: int | None = None) -> str:
+    """``text`` safe to print on any terminal: lone surrogates (``"\\ud800"``, valid in JSON) escaped, cut to ``limit``."""
+    if limit is not None and len(text) > limit:
+        text = f"{text[:limit]}... ({len(text)} characters)"
+    return text.encode("utf-8", "backslashreplace").decode("utf-8")
+
+
 def _bench(args: argparse.Namespace) -> int:
     benches = {ep.name: ep for ep in entry_points(group="hfa.benchmarks")}
     if args.name not in benches:
@@ -53,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.func(args) or 0)
     except Error as exc:
-        print(f"hfa {args.command}: {exc}", file=sys.stderr)
+        print(printable(f"hfa {args.command}: {exc}", limit=MAX_MESSAGE), file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         return 130

@@ -339,6 +339,10 @@ class Library:
         """The automata in the library, sorted (the whole file is validated)."""
         return sorted(self._entries())
 
+    def entries(self) -> dict[str, dict]:
+        """Every stored JSON entry by name, from one read (the whole file is validated)."""
+        return self._entries()
+
     def entry(self, name: str) -> dict:
         """The stored JSON entry of one automaton."""
         entries = self._entries()

@@ -47,8 +47,17 @@ class ToyWorld(World):
         reach_m: Distance at which the ball counts as reached.
     """
 
+    PARAMETER_RANGES = {"tick_s": (0.001, 1.0), "forward_m_s": (0.0, 10.0), "turn_deg_s": (0.0, 3600.0),
+                        "drift_deg_s": (0.0, 360.0), "ball_radius_m": (0.001, 1.0), "reach_m": (0.0, 10.0)}
+    """The allowed range of each parameter, ends included."""
+
     def __init__(self, *, tick_s: float = 0.1, forward_m_s: float = 0.08, turn_deg_s: float = 30.0,
                  drift_deg_s: float = 6.0, ball_radius_m: float = 0.05, reach_m: float = 0.15) -> None:
+        for key, value in (("tick_s", tick_s), ("forward_m_s", forward_m_s), ("turn_deg_s", turn_deg_s),
+                           ("drift_deg_s", drift_deg_s), ("ball_radius_m", ball_radius_m), ("reach_m", reach_m)):
+            low, high = self.PARAMETER_RANGES[key]
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not low <= value <= high:
+                raise ValueError(f"ToyWorld: {key} must be a number from {low:g} to {high:g}, got {value!r}")
         self.tick_s = tick_s
         self.forward_m_s = forward_m_s
         self.turn_deg_s = turn_deg_s

@@ -54,7 +54,7 @@ def start_pose(start) -> tuple[float, float, float]:
             raise ValueError(f"start: expected 'x,y,yaw' (metres, metres, radians), got {start!r}") from None
     try:
         x, y, yaw = (float(v) for v in start)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):  # OverflowError: an integer too large for a float
         raise ValueError(f"start: expected 1, 2, 3 or (x, y, yaw), got {start!r}") from None
     if not all(math.isfinite(v) for v in (x, y, yaw)):
         raise ValueError(f"start: pose values must be finite, got {start!r}")

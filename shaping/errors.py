@@ -1,7 +1,13 @@
-"""Errors raised on purpose by :mod:`shaping`: one base class and the few kinds callers catch."""
+"""Errors raised on purpose by :mod:`shaping`: one base class and the few kinds callers catch.
+
+The base derives from :class:`hfa.errors.Error`, the toolkit's one error root, so ``hfa``'s
+command line shows any of them as one line.
+"""
+
+from hfa.errors import Error as _HfaError
 
 
-class Error(Exception):
+class Error(_HfaError):
     """Base class of every error raised on purpose by :mod:`shaping`."""
 
 

@@ -10,16 +10,18 @@ The humanoid is imported only when asked for: it starts a physics engine.
 
 from __future__ import annotations
 
-import math
 from typing import Any, Mapping
 
+from hfa.errors import brief, cut
 from hfa.toy import ToyWorld
 from hfa.world import World
 from humanoid.field import start_pose
 
-_TOY_PARAMS = ("tick_s", "forward_m_s", "turn_deg_s", "drift_deg_s", "ball_radius_m", "reach_m")
-_HUMANOID_PARAMS = ("tick_s", "vision_hz", "servo_noise", "ball_height_m", "pixel_noise_sd")
-"""``pixel_noise_sd`` is the camera's pixel noise (:class:`humanoid.vision.StereoVision` ``noise_sd``, 0..255 units)."""
+_TOY_PARAMS = ToyWorld.PARAMETER_RANGES
+_HUMANOID_PARAMS = {"tick_s": (0.001, 1.0), "vision_hz": (0.1, 100.0), "servo_noise": None, "ball_height_m": (0.05, 2.0),
+                    "pixel_noise_sd": (0.0, 128.0)}
+"""Each parameter's range (None: a boolean). ``pixel_noise_sd`` is the camera's pixel noise
+(:class:`humanoid.vision.StereoVision` ``noise_sd``, 0..255 units)."""
 KINDS = ("toy", "humanoid")
 
 
@@ -57,22 +59,26 @@ def start_label(start: Any) -> str:
 def check_spec(spec: Any, where: str = "world") -> dict[str, Any]:
     """A world spec ``{"kind", "params"}`` with known kind and parameter names; ValueError names the field."""
     if not isinstance(spec, Mapping):
-        raise ValueError(f"{where}: must be an object with 'kind' and 'params', got {spec!r}")
+        raise ValueError(f"{where}: must be an object with 'kind' and 'params', got {brief(spec)}")
     unknown = set(spec) - {"kind", "params"}
     if unknown:
-        raise ValueError(f"{where}: unknown keys {sorted(unknown)}")
+        raise ValueError(f"{where}: unknown keys {brief(sorted(unknown))}")
     kind = spec.get("kind")
     if kind not in KINDS:
-        raise ValueError(f"{where}.kind: must be one of {list(KINDS)}, got {kind!r}")
+        raise ValueError(f"{where}.kind: must be one of {list(KINDS)}, got {brief(kind)}")
     params = spec.get("params", {})
     allowed = _TOY_PARAMS if kind == "toy" else _HUMANOID_PARAMS
     if not isinstance(params, Mapping):
-        raise ValueError(f"{where}.params: must be an object, got {params!r}")
+        raise ValueError(f"{where}.params: must be an object, got {brief(params)}")
     for key, value in params.items():
         if key not in allowed:
-            raise ValueError(f"{where}.params.{key}: not a parameter of the {kind} world; known: {list(allowed)}")
-        if isinstance(value, bool) != (key == "servo_noise") or not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise ValueError(f"{where}.params.{key}: {value!r} is not a valid value")
+            raise ValueError(f"{where}.params.{cut(str(key))}: not a parameter of the {kind} world; known: {list(allowed)}")
+        bounds = allowed[key]
+        if bounds is None:
+            if not isinstance(value, bool):
+                raise ValueError(f"{where}.params.{key}: {brief(value)} is not true or false")
+        elif isinstance(value, bool) or not isinstance(value, (int, float)) or not bounds[0] <= value <= bounds[1]:
+            raise ValueError(f"{where}.params.{key}: {brief(value)} is not a number from {bounds[0]:g} to {bounds[1]:g}")
     return {"kind": kind, "params": dict(params)}
 
 
