@@ -109,3 +109,19 @@ def test_a_broken_command_plugin_is_skipped_with_a_warning(lib, monkeypatch, cap
     out, err = capsys.readouterr()
     assert "valid, 2 automata" in out
     assert "skipping command 'broken' (no_such_package.cli:add_parser): ModuleNotFoundError" in err
+
+
+def test_ls_shows_a_lone_surrogate_name_escaped(tmp_path, capsys):
+    path = tmp_path / "lib.json"
+    path.write_text('{"format_version": 1, "automata": {"\\ud800": {"states": {"w": {"behavior": {"atomic": "walk_forward"}}}}}}')
+    assert main(["library", "ls", str(path)]) == 0
+    out = capsys.readouterr().out
+    out.encode("utf-8")  # printable on a UTF-8 terminal
+    assert out.startswith("\\ud800: 1 states")
+
+
+@pytest.mark.parametrize("name", ["n" * 300, ""])
+def test_an_unusable_library_path_is_one_line_not_a_traceback(capsys, name):
+    assert main(["library", "validate", name]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("hfa library: ") and err.count("\n") == 1

@@ -131,3 +131,19 @@ def test_the_automatic_done_and_failed_features_are_learnable():
     auto = fitted([], [({"done": True}, "A"), ({"failed": True}, "B")])
     assert auto.transition(START, {"done": True, "failed": False}) == "A"
     assert auto.transition(START, {"done": False, "failed": True}) == "B"
+
+
+def test_what_validates_runs_a_tiny_period_and_huge_values_are_refused_up_front():
+    from hfa.features import MAX_MAGNITUDE, PERIOD_RANGE
+    with pytest.raises(FeatureError, match="toroidal period"):
+        toroidal("t", 5e-324)
+    with pytest.raises(FeatureError, match="toroidal period"):
+        Feature("t", "toroidal", period=10**400)
+    with pytest.raises(FeatureError, match="magnitude"):
+        continuous("x").check(10**400)
+    with pytest.raises(FeatureError, match="categorical values must be"):
+        Feature("c", "categorical", values=([1],))
+    # the extremes that are allowed encode to finite numbers, so fit and pulse run
+
+    row = Encoder([("t", toroidal("t", PERIOD_RANGE[0]))]).encode({"t": MAX_MAGNITUDE})
+    assert all(math.isfinite(v) for v in row)
