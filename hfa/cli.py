@@ -58,9 +58,12 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``hfa`` command; errors of the toolkit print one line, no traceback."""
-    args = build_parser().parse_args(argv)
+def main(argv: list[str] | None = None, *, parser: argparse.ArgumentParser | None = None) -> int:
+    """Entry point of the ``hfa`` command; errors of the toolkit print one line, no traceback.
+
+    ``parser`` reuses one from :func:`build_parser` (building one loads every plugin: slow in a loop).
+    """
+    args = (parser or build_parser()).parse_args(argv)
     try:
         return int(args.func(args) or 0)
     except Error as exc:

@@ -427,9 +427,9 @@ class Library:
         """Write ``entries``, whose unchanged part was validated when read: only the ``changed``
         entries and the automata that use them are built again."""
         doc = {"format_version": FORMAT_VERSION, "automata": entries}
-        text = json.dumps(doc, indent=1, allow_nan=False)
         source = str(self.path)
         try:
+            text = json.dumps(doc, indent=1, allow_nan=False)
             if loads_strict(text) != doc:
                 raise ValueError("it does not read back as what was written")
         except ValueError as exc:  # never write what could not be read back

@@ -123,15 +123,17 @@ class TransitionTree:
             leaf = left[i] == -1
             if leaf != (right[i] == -1):
                 raise ValueError(f"tree node {i}: a node has both children or none")
+            f, th = feature[i], threshold[i]
             if not leaf:
                 for child, side in ((left[i], "left"), (right[i], "right")):
                     if not isinstance(child, int) or not i < child < n:
                         raise ValueError(f"tree.{side}[{i}]={brief(child)}: children must come after their parent")
-                f, th = feature[i], threshold[i]
                 if not isinstance(f, int) or not 0 <= f < max(n_features, 1):
                     raise ValueError(f"tree.feature[{i}]={brief(f)} is not a column index")
-                if isinstance(th, bool) or not isinstance(th, (int, float)) or not -MAX_MAGNITUDE <= th <= MAX_MAGNITUDE:
-                    raise ValueError(f"tree.threshold[{i}]={brief(th)} is not finite, or of magnitude above {MAX_MAGNITUDE:g}")
+            elif f != -2:  # scikit-learn's mark of a leaf; what is loaded must save again
+                raise ValueError(f"tree.feature[{i}]={brief(f)}: a leaf's feature must be -2")
+            if isinstance(th, bool) or not isinstance(th, (int, float)) or not -MAX_MAGNITUDE <= th <= MAX_MAGNITUDE:
+                raise ValueError(f"tree.threshold[{i}]={brief(th)} is not finite, or of magnitude above {MAX_MAGNITUDE:g}")
             p = proba[i]
             if len(p) != len(classes) or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and 0 <= x <= 1 for x in p) or abs(sum(p) - 1) > 1e-6:
                 raise ValueError(f"tree.proba[{i}] is not a distribution over {len(classes)} classes")
