@@ -130,8 +130,8 @@ class TransitionTree:
                         raise ValueError(f"tree.{side}[{i}]={brief(child)}: children must come after their parent")
                 if not isinstance(f, int) or not 0 <= f < max(n_features, 1):
                     raise ValueError(f"tree.feature[{i}]={brief(f)} is not a column index")
-            elif f != -2:  # scikit-learn's mark of a leaf; what is loaded must save again
-                raise ValueError(f"tree.feature[{i}]={brief(f)}: a leaf's feature must be -2")
+            elif isinstance(f, bool) or not isinstance(f, int) or not -2 <= f < max(n_features, 1):  # unused, but saved again
+                raise ValueError(f"tree.feature[{i}]={brief(f)}: a leaf's feature must be -2 (scikit-learn's mark) or a column index")
             if isinstance(th, bool) or not isinstance(th, (int, float)) or not -MAX_MAGNITUDE <= th <= MAX_MAGNITUDE:
                 raise ValueError(f"tree.threshold[{i}]={brief(th)} is not finite, or of magnitude above {MAX_MAGNITUDE:g}")
             p = proba[i]
