@@ -42,11 +42,16 @@ def parse(text: str, source: str = "<library>") -> dict[str, dict]:
     Every automaton is built once on the way, so anything that would fail on use fails here.
     Raises :class:`LibraryError` naming ``source``, the place in the document and the reason.
     """
+    return _validate(text, source)[0]
+
+
+def _validate(text: str, source: str) -> tuple[dict[str, dict], dict[str, Automaton]]:
+    """The entries of a valid document, and every automaton built from them."""
     entries = _document(text, source)
     built: dict[str, Automaton] = {}
     for name in entries:
         _build(name, entries, source, built)
-    return entries
+    return entries, built
 
 
 def entry_version(entry: Mapping[str, Any]) -> str:
@@ -268,6 +273,32 @@ def to_entry(automaton: Automaton) -> dict[str, Any]:
             "learner": automaton.learner.get_params(), "examples": automaton.examples.to_list(), "trees": trees}
 
 
+_COMPACT = json.JSONEncoder(allow_nan=False, separators=(", ", ": "))
+
+
+def dumps(doc: Mapping[str, Any]) -> str:
+    """A library document as text: an automaton's fields one per line, and their items (states,
+    features, examples, trees) one per line in compact JSON. As readable as an indented dump and
+    written by the C encoder (``indent`` makes ``json`` fall back to Python: 10 times slower)."""
+    compact = _COMPACT.encode
+
+    def field(key: str, value: Any) -> str:
+        if isinstance(value, list) and value:
+            items = ",\n    ".join(compact(v) for v in value)
+            return f"   {compact(key)}: [\n    {items}\n   ]"
+        if isinstance(value, dict) and value:
+            items = ",\n    ".join(f"{compact(k)}: {compact(v)}" for k, v in value.items())
+            return f"   {compact(key)}: {{\n    {items}\n   }}"
+        return f"   {compact(key)}: {compact(value)}"
+
+    automata = [f"  {compact(name)}: {{\n" + ",\n".join(field(k, v) for k, v in entry.items()) + "\n  }"
+                if isinstance(entry, dict) and entry else f"  {compact(name)}: {compact(entry)}"
+                for name, entry in doc["automata"].items()]
+    body = ",\n".join(automata)
+    return (f'{{\n "format_version": {compact(doc["format_version"])},\n "automata": {{\n{body}\n }}\n}}' if automata
+            else f'{{\n "format_version": {compact(doc["format_version"])},\n "automata": {{}}\n}}')
+
+
 def _sub_automata(automaton: Automaton) -> list[Automaton]:
     """The automata of the states that :func:`to_entry` keeps, below ones first, each once."""
     order: list[Automaton] = []
@@ -386,30 +417,29 @@ class Library:
         """
         with self._locked():
             text = self._text()
-            entries = {} if text is None else parse(text, str(self.path))
-            written: dict[str, tuple[Automaton, dict, str]] = {}
+            entries, built = ({}, {}) if text is None else _validate(text, str(self.path))
+            written: dict[str, tuple[Automaton, dict]] = {}
             conflicts = []
             for sub in [*_sub_automata(automaton), automaton]:
-                entry = to_entry(sub)
-                version = entry_version(entry)
-                current = entries.get(sub.name)
+                entry, current = to_entry(sub), entries.get(sub.name)
+                if current == entry:  # the same here and in the file: nothing to write (and nothing to hash)
+                    written.pop(sub.name, None)
+                    continue
                 now = None if current is None else entry_version(current)
-                if now is None or now == version or now == sub.library_version or overwrite:
-                    written[sub.name] = (sub, entry, version)
-                elif sub is automaton and sub.library_version is None:
-                    written[sub.name] = (sub, entry, version)
-                elif sub is not automaton and version == sub.library_version:
-                    written.pop(sub.name, None)  # keep the newer entry the file has
+                if now is None or now == sub.library_version or overwrite or (sub is automaton and sub.library_version is None):
+                    written[sub.name] = (sub, entry)
+                elif sub is not automaton and entry_version(entry) == sub.library_version:
+                    written.pop(sub.name, None)  # unchanged here, changed there: keep the file's newer entry
                 else:
                     conflicts.append(sub.name)
             if conflicts:
                 raise SaveConflict(f"{self.path}: not saved: {brief(conflicts)} changed in the file since this process read "
                                    f"{'it' if len(conflicts) == 1 else 'them'} and here too; reload them, or save with overwrite")
-            for name, (_, entry, _) in written.items():
+            for name, (_, entry) in written.items():
                 entries[name] = entry
-            self._write(entries, changed=written)
-            for sub, _, version in written.values():
-                sub.library_version = version
+            self._write(entries, changed=written, built=built)
+            for sub, entry in written.values():
+                sub.library_version = entry_version(entry)
 
     def delete(self, name: str) -> None:
         """Remove an automaton that no other automaton uses."""
@@ -423,21 +453,22 @@ class Library:
             del entries[name]
             self._write(entries, changed=())
 
-    def _write(self, entries: dict[str, dict], *, changed: Iterable[str]) -> None:
+    def _write(self, entries: dict[str, dict], *, changed: Iterable[str], built: Mapping[str, Automaton] | None = None) -> None:
         """Write ``entries``, whose unchanged part was validated when read: only the ``changed``
-        entries and the automata that use them are built again."""
+        entries and the automata that use them are built again (the others are taken from ``built``)."""
         doc = {"format_version": FORMAT_VERSION, "automata": entries}
         source = str(self.path)
         try:
-            text = json.dumps(doc, indent=1, allow_nan=False)
+            text = dumps(doc)
             if loads_strict(text) != doc:
                 raise ValueError("it does not read back as what was written")
         except ValueError as exc:  # never write what could not be read back
             raise LibraryError(f"{source}: refusing to write a document that does not read back: {exc}") from None
         _check_graph(entries, source)
-        built: dict[str, Automaton] = {}
-        for name in _users(changed, entries):
-            _build(name, entries, source, built)
+        again = _users(changed, entries)
+        fresh = {name: auto for name, auto in (built or {}).items() if name not in again}
+        for name in again:
+            _build(name, entries, source, fresh)
         try:
             write_atomic(self.path, text + "\n")
         except OSError as exc:

@@ -9,6 +9,8 @@ import textwrap
 
 import numpy as np
 import pytest
+
+import hfa.library
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
@@ -186,7 +188,7 @@ def test_a_failing_write_leaves_the_previous_file_and_no_temporary(lib, monkeypa
         raise OSError("disk on fire")
 
     if victim == "dumps":  # a serialiser bug: what would be written does not read back
-        monkeypatch.setattr(json, "dumps", lambda *args, **kwargs: '{"format_version": 1, "automata": ')
+        monkeypatch.setattr(hfa.library, "dumps", lambda *args, **kwargs: '{"format_version": 1, "automata": ')
         error = LibraryError
     else:
         monkeypatch.setattr(os, victim, boom)
