@@ -7,7 +7,6 @@ boundary instead of silently steering a decision tree.
 
 from __future__ import annotations
 
-import math
 import numbers
 from dataclasses import dataclass, field
 from typing import Any, Mapping

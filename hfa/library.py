@@ -15,7 +15,6 @@ import hashlib
 import json
 import os
 from contextlib import contextmanager
-from pathlib import Path
 from typing import Any, Iterable, Iterator, Mapping
 
 from hfa.automaton import FLAGS, START, Automaton, FeatureUse, State

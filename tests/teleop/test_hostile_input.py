@@ -9,12 +9,11 @@ import time
 
 import pytest
 
-from hfa import START
 from hfa.cli import main
 from hfa.errors import Error, SaveConflict
 from hfa.library import Library
 from teleop import Journal, JournalError, Session, resume
-from teleop.demonstration import DemoError, build, load, replay
+from teleop.demonstration import DemoError, build, load
 from teleop.events import MAX_TICKS
 from teleop.recording import BALL_SERVO_FEATURES, BALL_SERVO_STATES
 from teleop.session import SessionError
@@ -61,11 +60,15 @@ def test_a_huge_end_tick_is_refused_rather_than_replayed_for_millennia(demo, tmp
     assert time.process_time() - start < 5
 
 
+def _journal(path, library=None):
+    """A journal of a session that began and did nothing else."""
+    Session(make_world(TOY), name="servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES, library=library, seed=1,
+            start=1, world_spec=TOY, observers=[Journal(path)]).close()
+
+
 def test_a_journal_tick_beyond_the_limit_is_refused(tmp_path):
     path = tmp_path / "j.jsonl"
-    s = Session(make_world(TOY), name="servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES, seed=1, start=1,
-                world_spec=TOY, observers=[Journal(path)])
-    s.close()
+    _journal(path)
     with open(path, "a") as f:
         f.write(json.dumps({"seq": 1, "op": "test", "tick": 10**15}) + "\n")
     with pytest.raises(JournalError, match=r"j.jsonl:2.tick: 1000000000000000 is not a whole number from 0"):
@@ -113,9 +116,7 @@ def test_a_huge_start_pose_is_refused_not_overflowing(demo, tmp_path):
 
 def test_a_journal_line_nested_deeply_is_corruption_not_a_recursion_error(tmp_path):
     path = tmp_path / "j.jsonl"
-    s = Session(make_world(TOY), name="servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES, seed=1, start=1,
-                world_spec=TOY, observers=[Journal(path)])
-    s.close()
+    _journal(path)
     with open(path, "a") as f:
         f.write("[" * 100_000 + "]" * 100_000 + "\n" + json.dumps({"seq": 2, "op": "test", "tick": 1}) + "\n")
     with pytest.raises(JournalError, match="j.jsonl:2: not a journal record .*nested too deeply"):
@@ -125,9 +126,7 @@ def test_a_journal_line_nested_deeply_is_corruption_not_a_recursion_error(tmp_pa
 @pytest.mark.parametrize("library", [1, "", "a\0b"])
 def test_a_journal_with_a_bad_library_field_is_refused(tmp_path, library):
     path = tmp_path / "j.jsonl"
-    s = Session(make_world(TOY), name="servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES, seed=1, start=1,
-                world_spec=TOY, observers=[Journal(path)])
-    s.close()
+    _journal(path)
     lines = path.read_text().splitlines()
     begin = json.loads(lines[0]) | {"library": library}
     path.write_text(json.dumps(begin) + "\n")
@@ -138,9 +137,7 @@ def test_a_journal_with_a_bad_library_field_is_refused(tmp_path, library):
 def test_a_journal_from_elsewhere_cannot_choose_where_the_resumed_session_writes(tmp_path):
     path = tmp_path / "j.jsonl"
     far = tmp_path / "elsewhere" / "deep" / "lib.json"
-    s = Session(make_world(TOY), name="servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES, library=far, seed=1,
-                start=1, world_spec=TOY, observers=[Journal(path)])
-    s.close()
+    _journal(path, library=far)
     with pytest.raises(JournalError, match="neither an existing file nor in the journal's folder"):
         resume(path)
     assert not (tmp_path / "elsewhere").exists()
