@@ -13,6 +13,17 @@ from importlib.metadata import entry_points
 from hfa.errors import Error
 
 
+MAX_MESSAGE = 2000
+"""The longest error line the command prints; the head names the file and the place."""
+
+
+def printable(text: str, *, limit: int | None = None) -> str:
+    """``text`` safe to print on any terminal: lone surrogates (``"\\ud800"``, valid in JSON) escaped, cut to ``limit``."""
+    if limit is not None and len(text) > limit:
+        text = f"{text[:limit]}... ({len(text)} characters)"
+    return text.encode("utf-8", "backslashreplace").decode("utf-8")
+
+
 def _bench(args: argparse.Namespace) -> int:
     benches = {ep.name: ep for ep in entry_points(group="hfa.benchmarks")}
     if args.name not in benches:
@@ -47,13 +58,16 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``hfa`` command; errors of the toolkit print one line, no traceback."""
-    args = build_parser().parse_args(argv)
+def main(argv: list[str] | None = None, *, parser: argparse.ArgumentParser | None = None) -> int:
+    """Entry point of the ``hfa`` command; errors of the toolkit print one line, no traceback.
+
+    ``parser`` reuses one from :func:`build_parser` (building one loads every plugin: slow in a loop).
+    """
+    args = (parser or build_parser()).parse_args(argv)
     try:
         return int(args.func(args) or 0)
     except Error as exc:
-        print(f"hfa {args.command}: {exc}", file=sys.stderr)
+        print(printable(f"hfa {args.command}: {exc}", limit=MAX_MESSAGE), file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         return 130

@@ -16,6 +16,7 @@ import math
 from typing import Any, Mapping
 
 from hfa import registry
+from hfa.errors import brief
 from hfa.world import GroundTruth, World
 
 KIND_IDS = {"toy": "hfa/Toy-v0", "humanoid": "humanoid/BallField-v1"}
@@ -29,7 +30,7 @@ def check_start(start: Any, where: str = "start") -> Any:
         return start
     if isinstance(start, (list, tuple)) and start and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in start):
         return [float(v) for v in start]
-    raise ValueError(f"{where}: expected a start number or name, or a pose [x, y, yaw], got {start!r}")
+    raise ValueError(f"{where}: expected a start number or name, or a pose [x, y, yaw], got {brief(start)}")
 
 
 def parse_starts(text: str) -> list[Any]:
@@ -59,9 +60,9 @@ def check_spec(spec: Any, where: str = "world") -> dict[str, Any]:
     """
     if isinstance(spec, Mapping) and "kind" in spec and "id" not in spec:
         if set(spec) - {"kind", "params"}:
-            raise ValueError(f"{where}: unknown keys {sorted(set(spec) - {'kind', 'params'})}")
+            raise ValueError(f"{where}: unknown keys {brief(sorted(set(spec) - {'kind', 'params'}))}")
         if spec["kind"] not in KIND_IDS:
-            raise ValueError(f"{where}.kind: must be one of {list(KINDS)} (files older than world ids), got {spec['kind']!r}")
+            raise ValueError(f"{where}.kind: must be one of {list(KINDS)} (files older than world ids), got {brief(spec['kind'])}")
         spec = {"id": KIND_IDS[spec["kind"]], "params": spec.get("params", {})}
     return registry.check_named(spec, where)
 

@@ -75,7 +75,7 @@ def _write(tmp_path, doc):
     (lambda d: d["world"]["params"].update(tick_s=-1), r"hfa/Toy-v0: world.params.tick_s: .*-1.0 is outside \[0.001, 1.0\]"),
     (lambda d: d["phases"][0]["events"][3].update(state="fly"), r"phases\[0\].events\[3\].state: 'fly' is not a state"),
     (lambda d: d["phases"][0]["events"][3].update(tick=-1), r"phases\[0\].events\[3\].tick: -1 is not a whole number"),
-    (lambda d: d["phases"][0]["events"][2].update(tick=10**6), r"phases\[0\].events\[3\].tick: .* is before the previous record's tick"),
+    (lambda d: d["phases"][0]["events"][2].update(tick=10**5), r"phases\[0\].events\[3\].tick: .* is before the previous record's tick"),
     (lambda d: d["phases"][0]["states"].update(left={"atomic": "fly"}), r"phases\[0\].states.left.atomic: unknown atomic behaviour 'fly'"),
     (lambda d: d["phases"][0].update(start=[True]), r"phases\[0\].start: expected a start number or name, or a pose \[x, y, yaw\], got \[True\]"),
     (lambda d: d["phases"][0].pop("seed"), r"phases\[0\]: missing fields \['seed'\]"),
