@@ -21,7 +21,7 @@ from dataclasses import dataclass, field, replace
 from importlib.metadata import entry_points
 from typing import Any, Callable, Mapping
 
-from hfa.errors import RegistryError
+from hfa.errors import RegistryError, brief
 
 ID_PATTERN = re.compile(r"^[a-z][a-z0-9_]*/[A-Z][A-Za-z0-9]*-v\d+$")
 TYPES = {"bool": bool, "int": int, "float": float, "str": str}
@@ -66,13 +66,17 @@ class Param:
         kind = TYPES[self.type]
         ok = isinstance(value, kind) and not (kind is not bool and isinstance(value, bool))
         if kind is float and isinstance(value, int) and not isinstance(value, bool):
-            value, ok = float(value), True
+            try:
+                value, ok = float(value), True
+            except OverflowError:  # an integer of 400 digits
+                ok = False
         if not ok or (kind is float and not math.isfinite(value)):
-            raise RegistryError(f"parameter {self.name!r}: {what} {value!r} is not a finite {self.type}")
+            expected = "true or false" if kind is bool else f"a finite {self.type}"
+            raise RegistryError(f"parameter {self.name!r}: {what} {brief(value)} is not {expected}")
         if self.low is not None and value < self.low or self.high is not None and value > self.high:
-            raise RegistryError(f"parameter {self.name!r}: {what} {value!r} is outside [{self.low}, {self.high}]")
+            raise RegistryError(f"parameter {self.name!r}: {what} {brief(value)} is outside [{self.low}, {self.high}]")
         if self.choices and value not in self.choices:
-            raise RegistryError(f"parameter {self.name!r}: {what} {value!r} is not one of {list(self.choices)}")
+            raise RegistryError(f"parameter {self.name!r}: {what} {brief(value)} is not one of {list(self.choices)}")
         return value
 
     def check(self, value: Any) -> Any:

@@ -33,7 +33,7 @@ def test_make_validates_parameters_and_names_the_bad_one():
         registry.make("hfa/Toy-v0", tick_s=5.0)
     with pytest.raises(RegistryError, match=r"params.speed: not a parameter of this world; known: \['ball_radius_m'"):
         registry.make("hfa/Toy-v0", speed=1.0)
-    with pytest.raises(RegistryError, match=r"params.servo_noise: .*'yes' is not a finite bool"):
+    with pytest.raises(RegistryError, match=r"params.servo_noise: .*'yes' is not true or false"):
         registry.make("humanoid/BallField-v1", servo_noise="yes")
     with pytest.raises(RegistryError, match=r"params.granularity: .*3 is not one of \[2, 4"):
         registry.make("shaping/Search-v0", granularity=3)

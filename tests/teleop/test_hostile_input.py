@@ -99,9 +99,9 @@ def test_a_hostile_phase_is_refused_with_a_package_error_naming_the_place(demo, 
 
 
 @pytest.mark.parametrize("spec, message", [
-    ({"kind": "toy", "params": {"drift_deg_s": 1e308}}, "drift_deg_s: 1e[+]308 is not a number from 0 to 360"),
+    ({"kind": "toy", "params": {"drift_deg_s": 1e308}}, r"drift_deg_s: parameter 'drift_deg_s': value 1e[+]308 is outside \[0.0, 90.0\]"),
     ({"kind": "toy", "params": {"tick_s": int("1" + "0" * 400)}}, "tick_s"),
-    ({"kind": "humanoid", "params": {"servo_noise": 1}}, "servo_noise: 1 is not true or false"),
+    ({"kind": "humanoid", "params": {"servo_noise": 1}}, "servo_noise: parameter 'servo_noise': value 1 is not true or false"),
 ])
 def test_world_parameters_out_of_range_are_refused(spec, message):
     with pytest.raises(ValueError, match=message):
