@@ -42,6 +42,17 @@ class ToyBody:
         self.motion = Motion(motion)
 
 
+PARAMS = (
+    Param("tick_s", "float", 0.1, 0.001, 1.0, doc="seconds per tick"),
+    Param("forward_m_s", "float", 0.08, 0.0, 2.0, doc="walking speed, m/s"),
+    Param("turn_deg_s", "float", 30.0, 0.0, 360.0, doc="turning rate, degrees/s"),
+    Param("drift_deg_s", "float", 6.0, 0.0, 90.0, doc="largest heading drift while walking, degrees/s"),
+    Param("ball_radius_m", "float", 0.05, 0.001, 1.0, doc="radius of the ball, m"),
+    Param("reach_m", "float", 0.15, 0.001, 2.0, doc="distance at which the ball counts as reached, m"),
+)
+"""The toy world's parameters with their ranges (hfa/Toy-v0), checked by the registry and the constructor."""
+
+
 class ToyWorld(World, GroundTruth, Views):
     """The toy ball-servoing world.
 
@@ -54,17 +65,12 @@ class ToyWorld(World, GroundTruth, Views):
         reach_m: Distance at which the ball counts as reached.
     """
 
-    PARAMETER_RANGES = {"tick_s": (0.001, 1.0), "forward_m_s": (0.0, 10.0), "turn_deg_s": (0.0, 3600.0),
-                        "drift_deg_s": (0.0, 360.0), "ball_radius_m": (0.001, 1.0), "reach_m": (0.0, 10.0)}
-    """The allowed range of each parameter, ends included."""
-
     def __init__(self, *, tick_s: float = 0.1, forward_m_s: float = 0.08, turn_deg_s: float = 30.0,
                  drift_deg_s: float = 6.0, ball_radius_m: float = 0.05, reach_m: float = 0.15) -> None:
-        for key, value in (("tick_s", tick_s), ("forward_m_s", forward_m_s), ("turn_deg_s", turn_deg_s),
-                           ("drift_deg_s", drift_deg_s), ("ball_radius_m", ball_radius_m), ("reach_m", reach_m)):
-            low, high = self.PARAMETER_RANGES[key]
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not low <= value <= high:
-                raise ValueError(f"ToyWorld: {key} must be a number from {low:g} to {high:g}, got {value!r}")
+        given = {"tick_s": tick_s, "forward_m_s": forward_m_s, "turn_deg_s": turn_deg_s, "drift_deg_s": drift_deg_s,
+                 "ball_radius_m": ball_radius_m, "reach_m": reach_m}
+        for param in PARAMS:  # the ranges hfa/Toy-v0 declares, so a world built directly is held to them too
+            param.check(given[param.name])
         self.tick_s = tick_s
         self.forward_m_s = forward_m_s
         self.turn_deg_s = turn_deg_s
@@ -180,11 +186,4 @@ class ToyWorld(World, GroundTruth, Views):
 
 def register_worlds() -> None:
     """Entry point of the ``hfa.worlds`` group: the toy world's id."""
-    register("hfa/Toy-v0", "hfa.toy:ToyWorld", doc="The kinematic toy ball-servoing world (no physics).", params=(
-        Param("tick_s", "float", 0.1, 0.001, 1.0, doc="seconds per tick"),
-        Param("forward_m_s", "float", 0.08, 0.0, 2.0, doc="walking speed, m/s"),
-        Param("turn_deg_s", "float", 30.0, 0.0, 360.0, doc="turning rate, degrees/s"),
-        Param("drift_deg_s", "float", 6.0, 0.0, 90.0, doc="largest heading drift while walking, degrees/s"),
-        Param("ball_radius_m", "float", 0.05, 0.001, 1.0, doc="radius of the ball, m"),
-        Param("reach_m", "float", 0.15, 0.001, 2.0, doc="distance at which the ball counts as reached, m"),
-    ))
+    register("hfa/Toy-v0", "hfa.toy:ToyWorld", doc="The kinematic toy ball-servoing world (no physics).", params=PARAMS)
