@@ -2,8 +2,8 @@
 
 ``rtf_vision`` is the real-time factor of the whole simulation (physics, gait, vision at 10 Hz)
 while a feature-driven servo finds and approaches the ball for 10 s from each start pose, so the
-runs mix searching (pose 2: both cameras, full views) and tracking (poses 1 and 3: the master,
-small windows). The baseline replays the same motions with the vision switched off (one frame
+runs mix searching (pose 2: both cameras' full views, rendered only once the ball can be in
+them) and tracking (poses 1 and 3: the master, small windows). The baseline replays the same motions with the vision switched off (one frame
 per ten simulated seconds), so it walks the same walk.
 
 Times are this process's CPU seconds (``time.process_time``): the cost on one core, which other
@@ -41,14 +41,14 @@ def _servo(features) -> Motion:
 
 
 class _TimedVision(StereoVision):
-    """The default vision, adding up the wall time and frames of its looks."""
+    """The default vision, adding up the CPU time and frames of its looks."""
 
     seconds = 0.0
     n_frames = 0
 
-    def sense(self, client_id, camera_poses):
+    def sense(self, client_id, camera_poses, **options):
         t0 = time.process_time()
-        sighting = super().sense(client_id, camera_poses)
+        sighting = super().sense(client_id, camera_poses, **options)
         self.seconds += time.process_time() - t0
         self.n_frames += sighting.n_frames
         return sighting

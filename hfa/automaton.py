@@ -92,6 +92,9 @@ class Automaton(Behavior):
         self.library_version: str | None = None
         """Digest of the library entry this automaton was loaded from or last saved as (None: built
         here). :meth:`hfa.library.Library.save` compares it with the file's entry to detect a lost update."""
+        self.world: dict[str, Any] | None = None
+        """The world it was taught in, as the registry names it (``{"id", "params"}``; None: not a
+        registered world, or unknown). Set by :class:`hfa.training.Trainer`, kept by the library."""
         self.states: dict[str, State] = {START: State(Idle())}
         self._below: tuple[int, frozenset[str]] | None = None
         self._constructing = True
@@ -211,9 +214,13 @@ class Automaton(Behavior):
         return self.learner.distribution(state, vector)
 
     # -- running -----------------------------------------------------------------------------
-    def observe(self, world) -> dict[str, Any]:
-        """The feature vector this automaton sees now, checked against its declarations."""
-        obs = world.observe()
+    def observe(self, world, seen: Mapping[str, Any] | None = None) -> dict[str, Any]:
+        """The feature vector this automaton sees now, checked against its declarations.
+
+        ``seen``: the world's features as observed earlier, used instead of ``world.observe()``
+        (what a person reacted to; parameterised features and the flags are measured now).
+        """
+        obs = world.observe() if seen is None else seen
         vector: dict[str, Any] = {}
         for u in self.feature_uses[:-2]:
             if u.feature.parameters:

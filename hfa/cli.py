@@ -8,9 +8,10 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import warnings
 from importlib.metadata import entry_points
 
-from hfa.errors import Error
+from hfa.errors import Error, FormatMigrated
 
 
 MAX_MESSAGE = 2000
@@ -64,8 +65,18 @@ def main(argv: list[str] | None = None, *, parser: argparse.ArgumentParser | Non
     ``parser`` reuses one from :func:`build_parser` (building one loads every plugin: slow in a loop).
     """
     args = (parser or build_parser()).parse_args(argv)
+    shown = warnings.showwarning
+
+    def notice(message, category, *rest, **kwargs) -> None:  # a migrated file: one line, not a source listing
+        if issubclass(category, FormatMigrated):
+            print(printable(f"hfa {args.command}: notice: {message}", limit=MAX_MESSAGE), file=sys.stderr)
+        else:
+            shown(message, category, *rest, **kwargs)
+
     try:
-        return int(args.func(args) or 0)
+        with warnings.catch_warnings():
+            warnings.showwarning = notice
+            return int(args.func(args) or 0)
     except Error as exc:
         print(printable(f"hfa {args.command}: {exc}", limit=MAX_MESSAGE), file=sys.stderr)
         return 1

@@ -19,11 +19,16 @@ Starts: ``"key"`` (the environment's own layout, the default), ``"door"`` (the k
 hand) and ``"goal"`` (key in hand, the door open, the agent in front of it): the situations in
 which each of the three uses of ``go_to`` begins, so that it can be taught in each.
 
+As a Gymnasium environment (for datasets) its observation is MiniGrid's ``image`` and
+``direction``, without the ``mission``: one constant sentence for DoorKey, in a space of MiniGrid's
+own (``MissionSpace``) that dataset formats cannot store.
+
 Version history: v0, DoorKey-NxN-v0 of minigrid 3 with the fully observable wrapper.
 """
 
 from __future__ import annotations
 
+import math
 import warnings
 from typing import Any, Mapping
 
@@ -34,7 +39,7 @@ from hfa.errors import DependencyNotInstalled
 from hfa.features import boolean, categorical, continuous
 from hfa.gym import GymWorld
 from hfa.registry import Param, register
-from hfa.world import Shape, Truth, Views
+from hfa.world import Focus, Shape, Truth, Views
 
 TARGETS = ("key", "door", "goal")
 AHEAD = ("empty", "wall", "key", "door_locked", "door_closed", "door_open", "goal", "other")
@@ -136,6 +141,16 @@ class DoorKeyWorld(GymWorld, Views):
             env.agent_pos, env.agent_dir = (int(door.cur_pos[0]) - 1, int(door.cur_pos[1])), 0
         self._read(self.env.observation(env.gen_obs()))
 
+    @property
+    def observation_space(self) -> Any:
+        """MiniGrid's observation space without ``mission`` (see the module docstring)."""
+        from gymnasium.spaces import Dict
+
+        return Dict({k: v for k, v in self.env.observation_space.spaces.items() if k != "mission"})
+
+    def env_observation(self) -> dict[str, Any]:
+        return {k: v for k, v in self.observation.items() if k != "mission"}
+
     def truth(self) -> Truth:
         """Success (the goal entered) or failure (out of steps), the steps to the goal, the agent's cell and heading."""
         truth = super().truth()
@@ -160,9 +175,15 @@ class DoorKeyWorld(GymWorld, Views):
                 height = 0.1 if obj.type == "door" and obj.is_open else (0.3 if obj.type == "key" else 1.0)
                 shapes.append(Shape(obj.type, "box", (0.9, 0.9, height), (float(x), -float(y), height / 2), rgba=colours[obj.type]))
         ax, ay = (int(v) for v in env.agent_pos)
-        yaw = -float(env.agent_dir) * np.pi / 2
+        yaw = -float(env.agent_dir) * math.pi / 2
         shapes.append(Shape("agent", "box", (0.6, 0.4, 0.5), (float(ax), -float(ay), 0.25), yaw=yaw, rgba=(0.9, 0.1, 0.1, 1.0)))
         return tuple(shapes)
+
+
+    def focus(self) -> Focus:
+        """The agent's cell, seen from four cells behind."""
+        env = self.env.unwrapped
+        return Focus(float(env.agent_pos[0]), -float(env.agent_pos[1]), -float(env.agent_dir) * math.pi / 2, distance=4.0)
 
 
 def register_worlds() -> None:

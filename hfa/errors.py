@@ -65,5 +65,12 @@ class RegistryError(Error, ValueError):
     """A world registration, a world id or a world parameter is invalid; the message names it."""
 
 
+class FormatMigrated(UserWarning):
+    """A file of an older format version was read as the current one (the file is unchanged until written).
+
+    A warning, not an error: the ``hfa`` command prints it as one line on stderr.
+    """
+
+
 class DependencyNotInstalled(Error, ImportError):
     """An optional package a world needs is missing; the message says what to install."""

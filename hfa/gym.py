@@ -10,6 +10,7 @@ One tick is one environment step with the action of the running atomic behaviour
 no action running (an automaton's ``start`` state idles) only advances the clock. ``terminated``,
 ``truncated`` and the reward feed the ground truth (:class:`hfa.world.Truth`), which is for
 judging a run only, never for features. A finished episode stays finished until the next reset.
+The world is also a :class:`hfa.world.GymEnvironment`: its runs can become offline datasets.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from typing import Any, Callable, Mapping, Sequence
 from hfa.behaviors.atomic import action
 from hfa.errors import FeatureError
 from hfa.features import Feature
-from hfa.world import GroundTruth, Truth, World
+from hfa.world import EnvStep, GroundTruth, GymEnvironment, Truth, World
 
 FeatureFunction = Callable[[Any], Mapping[str, Any]]
 """``observation -> {feature: value}``; a parameterised feature's value maps each target to a value."""
@@ -63,7 +64,7 @@ def action_names(env: Any, actions: Sequence[str] | Mapping[str, int] | None) ->
     return out
 
 
-class GymWorld(World, GroundTruth):
+class GymWorld(World, GroundTruth, GymEnvironment):
     """A Gymnasium environment as a world.
 
     Args:
@@ -127,6 +128,7 @@ class GymWorld(World, GroundTruth):
         self._n_ticks = self.n_steps = 0
         self.episode_return = 0.0
         self.terminated = self.truncated = False
+        self._last_step = EnvStep(None, 0.0, False, False)
         self._read(observation)
 
     def _read(self, observation: Any) -> None:
@@ -151,16 +153,35 @@ class GymWorld(World, GroundTruth):
     def tick(self) -> None:
         self._n_ticks += 1
         if self.body.action is None or self.terminated or self.truncated:
+            self._last_step = EnvStep(None, 0.0, bool(self.terminated), bool(self.truncated))
             return
-        observation, reward, self.terminated, self.truncated, _ = self.env.step(self.body.actions[self.body.action])
+        index = self.body.actions[self.body.action]
+        observation, reward, self.terminated, self.truncated, _ = self.env.step(index)
         self.n_steps += 1
         self.episode_return += float(reward)
+        self._last_step = EnvStep(index, float(reward), bool(self.terminated), bool(self.truncated))
         self._read(observation)
 
     def truth(self) -> Truth:
         """Success: terminated with a return above ``success_return``; failure: truncated, or terminated otherwise."""
         success = bool(self.terminated) and self.episode_return > self.success_return
         return Truth(success=success, failure=bool(self.truncated) or (bool(self.terminated) and not success))
+
+    def env_spec(self) -> Any:
+        """The environment's own spec (with its wrappers); ValueError if it was not made by ``gymnasium.make``."""
+        if self.env.spec is None:
+            raise ValueError(f"{type(self.env.unwrapped).__name__} was not made by gymnasium.make, so it has no registered id")
+        return self.env.spec
+
+    @property
+    def observation_space(self) -> Any:
+        return self.env.observation_space
+
+    def env_observation(self) -> Any:
+        return self.observation
+
+    def last_step(self) -> EnvStep:
+        return self._last_step
 
     def close(self) -> None:
         if not self._closed:

@@ -13,21 +13,26 @@ from __future__ import annotations
 import fcntl
 import hashlib
 import json
+import math
 import os
+import warnings
 from contextlib import contextmanager
 from typing import Any, Iterable, Iterator, Mapping
 
 from hfa.automaton import FLAGS, START, Automaton, FeatureUse, State
 from hfa.behaviors.atomic import ATOMIC, make_atomic
 from hfa.behaviors.base import Behavior
-from hfa.errors import Error, LibraryError, SaveConflict, brief, cut
+from hfa.errors import Error, FormatMigrated, LibraryError, SaveConflict, brief, cut
 from hfa.features import Feature, check_vector
 from hfa.files import NAME_MAX, check_path, loads_strict, remove_stale_temporaries, sibling, write_atomic, write_target
 from hfa.learners.examples import Example, ExampleSet
 from hfa.learners.transition import SHARED, TransitionLearner
 from hfa.learners.tree import TransitionTree
+from hfa.registry import ID_PATTERN
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+READS = (1, 2)
+"""The format versions this toolkit reads: version 1 is migrated on reading (:func:`migrate`)."""
 MAX_AUTOMATA = 10_000
 MAX_EXAMPLES = 1_000_000
 MAX_DEPTH = 100
@@ -46,7 +51,7 @@ def parse(text: str, source: str = "<library>") -> dict[str, dict]:
 
 def _validate(text: str, source: str) -> tuple[dict[str, dict], dict[str, Automaton]]:
     """The entries of a valid document, and every automaton built from them."""
-    entries = _document(text, source)
+    entries = _document(text, source)[0]
     built: dict[str, Automaton] = {}
     for name in entries:
         _build(name, entries, source, built)
@@ -58,8 +63,31 @@ def entry_version(entry: Mapping[str, Any]) -> str:
     return hashlib.sha256(json.dumps(entry, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
 
 
-def _document(text: str, source: str) -> dict[str, dict]:
-    """The entries of a document whose JSON, top level and reference graph are valid (entries not built yet)."""
+_NOTIFIED: set[str] = set()
+
+
+def migrate(doc: Mapping[str, Any]) -> dict[str, Any]:
+    """A version 1 document as version 2: every entry gains ``"world": null`` (version 1 did not
+    name the world an automaton was taught in) and every state its ``"bindings"`` (``{}`` where
+    version 1 left them out). Malformed parts are passed on unchanged, for validation to name."""
+    automata = doc.get("automata")
+    if not isinstance(automata, dict):
+        return {**doc, "format_version": FORMAT_VERSION}
+    out = {}
+    for name, entry in automata.items():
+        if isinstance(entry, dict):
+            entry = {**entry, "world": entry.get("world")}
+            if isinstance(entry.get("states"), dict):
+                entry["states"] = {s: {**raw, "bindings": raw.get("bindings", {})} if isinstance(raw, dict) else raw
+                                   for s, raw in entry["states"].items()}
+        out[name] = entry
+    return {**doc, "format_version": FORMAT_VERSION, "automata": out}
+
+
+def _document(text: str, source: str, *, notice: bool = True) -> tuple[dict[str, dict], int]:
+    """The entries of a document whose JSON, top level and reference graph are valid (entries not
+    built yet), in the current version, and the version the file has. An older file is migrated,
+    with a :class:`FormatMigrated` notice unless ``notice`` is false."""
     try:
         doc = loads_strict(text)
     except ValueError as exc:
@@ -67,17 +95,25 @@ def _document(text: str, source: str) -> dict[str, dict]:
     if not isinstance(doc, dict):
         raise LibraryError(f"{source}: the top level must be an object")
     version = doc.get("format_version")
-    if type(version) is not int or version != FORMAT_VERSION:
+    if type(version) is not int or version not in READS:
         says = "has no format_version" if "format_version" not in doc else f"says {brief(version)}"
-        raise LibraryError(f"{source}: format_version: this toolkit reads version {FORMAT_VERSION}, the file {says}")
+        newer = " (a newer toolkit wrote it: upgrade to read it)" if type(version) is int and version > FORMAT_VERSION else ""
+        raise LibraryError(f"{source}: format_version: this toolkit reads versions {', '.join(map(str, READS))}, the file {says}{newer}")
     unknown = set(doc) - {"format_version", "automata"}
     if unknown:
         raise LibraryError(f"{source}: unknown top-level keys {brief(sorted(unknown))}")
+    if version < FORMAT_VERSION:
+        doc = migrate(doc)
     entries = doc.get("automata")
     if not isinstance(entries, dict) or len(entries) > MAX_AUTOMATA:
         raise LibraryError(f"{source}: automata: must be an object of at most {MAX_AUTOMATA} entries")
     _check_graph(entries, source)
-    return entries
+    if version < FORMAT_VERSION and notice and source not in _NOTIFIED:
+        _NOTIFIED.add(source)  # once per file and process, however often it is read
+        warnings.warn(f"{source}: library format version {version}, read as version {FORMAT_VERSION} (its entries name no "
+                      f"world); the file becomes version {FORMAT_VERSION} at its next save, or now with `hfa library migrate`",
+                      FormatMigrated, stacklevel=3)
+    return entries, version
 
 
 def _refs(entry: Any) -> list[str]:
@@ -168,9 +204,10 @@ def _build_entry(name: str, entries: Mapping[str, Any], source: str, built: dict
     entry = entries[name]
     if not isinstance(entry, dict):
         raise ValueError("an automaton entry must be an object")
-    unknown = set(entry) - {"parameters", "states", "features", "learner", "examples", "trees"}
+    unknown = set(entry) - {"world", "parameters", "states", "features", "learner", "examples", "trees"}
     if unknown:
         raise ValueError(f"unknown keys {brief(sorted(unknown))}")
+    world = _world(entry)
     params = entry.get("parameters", [])
     if not isinstance(params, list) or not all(isinstance(p, str) and p for p in params):
         raise ValueError("parameters: must be a list of names")
@@ -193,9 +230,9 @@ def _build_entry(name: str, entries: Mapping[str, Any], source: str, built: dict
             behavior = _build(ref, entries, source, built)
         else:
             raise ValueError(f"{at}.behavior: kind must be 'atomic' or 'automaton', got {brief(kind)}")
-        bindings = raw.get("bindings", {})
-        if not isinstance(bindings, dict) or not all(isinstance(v, str) for v in bindings.values()):
-            raise ValueError(f"{at}.bindings: must map parameters to target names")
+        if "bindings" not in raw:
+            raise ValueError(f"{at}.bindings: missing (an object, {{}} for a behaviour without parameters)")
+        bindings = _bindings(raw["bindings"], behavior.parameters, f"{at}.bindings", f"behaviour {brief(behavior.name)}")
         states[state_name] = State(behavior, bindings)
     features = []
     raw_features = entry.get("features", [])
@@ -204,13 +241,11 @@ def _build_entry(name: str, entries: Mapping[str, Any], source: str, built: dict
     for i, raw in enumerate(raw_features):
         if not isinstance(raw, dict):
             raise ValueError(f"features[{i}]: must be an object")
-        bindings = raw.get("bindings", {})
-        if not isinstance(bindings, dict) or not all(isinstance(v, str) for v in bindings.values()):
-            raise ValueError(f"features[{i}].bindings: must map parameters to target names")
         try:
             feature = Feature.from_dict({k: v for k, v in raw.items() if k != "bindings"})
         except Error as exc:
             raise ValueError(f"features[{i}]: {exc}") from None
+        bindings = _bindings(raw.get("bindings", {}), feature.parameters, f"features[{i}].bindings", f"feature {brief(feature.name)}")
         features.append(FeatureUse(feature, bindings))
     learner_params = entry.get("learner", {})
     if not isinstance(learner_params, dict) or set(learner_params) - set(TransitionLearner().get_params()):
@@ -218,6 +253,7 @@ def _build_entry(name: str, entries: Mapping[str, Any], source: str, built: dict
     learner = TransitionLearner(**learner_params)
     learner.validate()
     auto = Automaton(name, states, features, parameters=params, learner=learner)
+    auto.world = world
     raw_examples = entry.get("examples", [])
     if not isinstance(raw_examples, list) or len(raw_examples) > MAX_EXAMPLES:
         raise ValueError(f"examples: must be a list of at most {MAX_EXAMPLES}")
@@ -254,6 +290,37 @@ def _build_entry(name: str, entries: Mapping[str, Any], source: str, built: dict
     return auto
 
 
+def _world(entry: Mapping[str, Any]) -> dict[str, Any] | None:
+    """The entry's world, ``{"id", "params"}`` or null. Only its form is checked: a library reads
+    without the world's package installed, and whoever makes the world checks the id and values."""
+    if "world" not in entry:
+        raise ValueError('world: missing (the world it was taught in, {"id": ..., "params": {...}}, or null)')
+    world = entry["world"]
+    if world is None:
+        return None
+    if not isinstance(world, dict) or set(world) != {"id", "params"}:
+        raise ValueError(f"world: must be null or an object with 'id' and 'params', got {brief(world)}")
+    if not isinstance(world["id"], str) or not ID_PATTERN.match(world["id"]):
+        raise ValueError(f"world.id: must look like 'namespace/Name-v0', got {brief(world['id'])}")
+    params = world["params"]
+    if not isinstance(params, dict):
+        raise ValueError(f"world.params: must be an object, got {brief(params)}")
+    for key, value in params.items():
+        if not key.isidentifier() or not (value is None or isinstance(value, (bool, int, str)) or isinstance(value, float) and math.isfinite(value)):
+            raise ValueError(f"world.params.{cut(key)}: must be a parameter name with a number, text, true/false or null, got {brief(value)}")
+    return {"id": world["id"], "params": dict(params)}
+
+
+def _bindings(raw: Any, parameters: tuple[str, ...], where: str, what: str) -> dict[str, str]:
+    """A state's or feature's bindings, every parameter of ``what`` bound (an unbound one cannot run)."""
+    if not isinstance(raw, dict) or not all(isinstance(v, str) and v for v in raw.values()):
+        raise ValueError(f"{where}: must map parameters to target names (or '$parameter'), got {brief(raw)}")
+    unbound = [p for p in parameters if p not in raw]
+    if unbound:
+        raise ValueError(f"{where}: {what} has the parameters {unbound}, not bound here")
+    return raw
+
+
 def to_entry(automaton: Automaton) -> dict[str, Any]:
     """The JSON entry of an automaton, with its unused states discarded."""
     used = automaton.examples.states() - {START, *FLAGS}
@@ -269,7 +336,8 @@ def to_entry(automaton: Automaton) -> dict[str, Any]:
     trees = None
     if automaton.fitted:
         trees = {key: tree.to_dict() for key, tree in automaton.learner.trees_.items()}
-    return {"parameters": list(automaton.parameters), "states": states, "features": features,
+    world = None if automaton.world is None else {"id": automaton.world["id"], "params": dict(automaton.world["params"])}
+    return {"world": world, "parameters": list(automaton.parameters), "states": states, "features": features,
             "learner": automaton.learner.get_params(), "examples": automaton.examples.to_list(), "trees": trees}
 
 
@@ -392,7 +460,7 @@ class Library:
         the rest of the file is validated by :meth:`names`, :meth:`save` and ``hfa library validate``.
         """
         text = self._text()
-        entries = {} if text is None else _document(text, str(self.path))
+        entries = {} if text is None else _document(text, str(self.path))[0]
         if name not in entries:
             raise LibraryError(f"{self.path}: no automaton named {brief(name)}; it has {brief(sorted(entries))}")
         built: dict[str, Automaton] = {}
@@ -440,6 +508,32 @@ class Library:
             self._write(entries, changed=written, built=built)
             for sub, entry in written.values():
                 sub.library_version = entry_version(entry)
+
+    def migrate(self, world: Mapping[str, Any] | None = None) -> dict[str, int]:
+        """Rewrite the file in the current format version, atomically (the file is validated first).
+
+        ``world`` (``{"id", "params"}``), if given, is written into the entries that name no world,
+        as version 1 entries do not. Returns the version the file had and the number of entries named.
+        """
+        with self._locked():
+            text = self._text()
+            if text is None:
+                raise LibraryError(f"{self.path}: no such file")
+            entries, version = _document(text, str(self.path), notice=False)
+            built: dict[str, Automaton] = {}
+            for name in entries:
+                _build(name, entries, str(self.path), built)
+            named = []
+            if world is not None:
+                try:
+                    world = _world({"world": world})
+                except ValueError as exc:
+                    raise LibraryError(f"{self.path}: cannot name the world: {exc}") from None
+                named = [name for name, entry in entries.items() if entry["world"] is None]
+                for name in named:
+                    entries[name] = {"world": world, **{k: v for k, v in entries[name].items() if k != "world"}}
+            self._write(entries, changed=(), built=built)
+            return {"from_version": version, "n_automata": len(entries), "n_named": len(named)}
 
     def delete(self, name: str) -> None:
         """Remove an automaton that no other automaton uses."""

@@ -14,6 +14,7 @@ imports none of them.
 from __future__ import annotations
 
 import importlib
+import json
 import math
 import re
 import sys
@@ -38,6 +39,8 @@ class Param:
         low, high: Inclusive bounds of a number (None: unbounded on that side).
         choices: The allowed values, if only some are.
         doc: What it means, with its unit.
+        noise: ``"sensor"`` or ``"body"`` if a true or non-zero value makes the seed draw noise, so that
+            runs from one start differ (sensor noise only for a controller that reads the sensors).
     """
 
     name: str
@@ -47,6 +50,7 @@ class Param:
     high: float | None = None
     choices: tuple = ()
     doc: str = ""
+    noise: str = ""
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.isidentifier():
@@ -61,6 +65,8 @@ class Param:
             self._check_value(value, "choice")
         if self.default is not None:
             self._check_value(self.default, "default")
+        if self.noise not in ("", "sensor", "body"):
+            raise RegistryError(f"parameter {self.name!r}: noise must be '', 'sensor' or 'body', got {self.noise!r}")
 
     def _check_value(self, value: Any, what: str) -> Any:
         kind = TYPES[self.type]
@@ -92,6 +98,8 @@ class Param:
             out["range"] = [self.low, self.high]
         if self.choices:
             out["choices"] = list(self.choices)
+        if self.noise:
+            out["noise"] = self.noise
         return out
 
 
@@ -99,13 +107,25 @@ class Param:
 class WorldSpec:
     """A registered world id: how to build it and what parameters it takes.
 
-    ``kwargs`` holds the validated parameters a world was made with (empty in the registry).
+    ``seeded`` says whether the seed alone varies a run from a given start (a drift, a layout);
+    where it does not, only the ``noise`` parameters do. ``evaluation`` holds the parameters an
+    evaluation uses unless given others (noise, so that its trials differ). ``demonstrators`` is
+    the ``"module:callable"`` of the world's own scripted teachers (a function returning a mapping
+    of names to factories of ``choose(current, features)`` protocols; see :func:`demonstrator`), and
+    ``oracle`` that of its PRIVILEGED ground-truth controller for reaching the goal (a behaviour
+    class, for judging learned ones only); both are loaded only when asked for, so registering a
+    world imports nothing. ``kwargs`` holds the validated parameters a world was made with (empty
+    in the registry).
     """
 
     id: str
     entry_point: str
     params: tuple[Param, ...] = ()
     doc: str = ""
+    seeded: bool = True
+    evaluation: Mapping[str, Any] = field(default_factory=dict)
+    demonstrators: str = ""
+    oracle: str = ""
     kwargs: Mapping[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -127,30 +147,59 @@ class WorldSpec:
                 raise RegistryError(f"{self.id}: {where}.{name}: {exc}") from None
         return out
 
+    def identical_trials(self, params: Mapping[str, Any], *, sees: bool = True) -> bool:
+        """True when every run from a start is the same whatever the seed: the world is not
+        ``seeded`` and no noise parameter is on (sensor noise counts for a controller that ``sees``)."""
+        values = {p.name: p.default for p in self.params} | dict(params)
+        noisy = any(p.noise and values.get(p.name) and (sees or p.noise != "sensor") for p in self.params)
+        return not self.seeded and not noisy
+
 
 _REGISTRY: dict[str, WorldSpec] = {}
 _plugins_loaded = False
 
 
-def register(id: str, entry_point: str | Callable[..., Any], *, params: tuple[Param, ...] = (), doc: str = "") -> WorldSpec:
+def _entry_point(value: str | Callable[..., Any], what: str) -> str:
+    if callable(value):
+        value = f"{value.__module__}:{value.__qualname__}"
+    if not isinstance(value, str) or not re.match(r"^[\w.]+:[\w.]+$", value):
+        raise RegistryError(f"{what} must be 'module:callable', got {value!r}")
+    return value
+
+
+def load(entry_point: str) -> Any:
+    """The object a ``"module:callable"`` entry point names (its module imported now)."""
+    module, _, attr = entry_point.partition(":")
+    found: Any = importlib.import_module(module)
+    for part in attr.split("."):
+        found = getattr(found, part)
+    return found
+
+
+def register(id: str, entry_point: str | Callable[..., Any], *, params: tuple[Param, ...] = (), doc: str = "",
+             seeded: bool = True, evaluation: Mapping[str, Any] | None = None, demonstrators: str | None = None,
+             oracle: str | None = None) -> WorldSpec:
     """Register a world id; ``entry_point`` is ``"module:callable"`` (or the callable) taking the parameters as keywords.
+
+    ``seeded``, ``evaluation``, ``demonstrators`` and ``oracle`` are described in :class:`WorldSpec`;
+    ``evaluation``'s values are checked like any parameters.
 
     Registering the same id again with the same entry point and parameters is a no-op; anything
     else under a taken id is refused.
     """
     if not isinstance(id, str) or not ID_PATTERN.match(id):
         raise RegistryError(f"world id {id!r} must look like 'namespace/Name-v0' (lowercase namespace, versioned name)")
-    if callable(entry_point):
-        entry_point = f"{entry_point.__module__}:{entry_point.__qualname__}"
-    if not isinstance(entry_point, str) or not re.match(r"^[\w.]+:[\w.]+$", entry_point):
-        raise RegistryError(f"world {id}: entry point must be 'module:callable', got {entry_point!r}")
+    entry_point = _entry_point(entry_point, f"world {id}: entry point")
+    extras = {name: _entry_point(value, f"world {id}: {name}") for name, value in (("demonstrators", demonstrators), ("oracle", oracle))
+              if value is not None}
     params = tuple(params)
     if not all(isinstance(p, Param) for p in params):
         raise RegistryError(f"world {id}: params must be Param declarations")
     names = [p.name for p in params]
     if len(set(names)) != len(names):
         raise RegistryError(f"world {id}: parameter names repeat: {names}")
-    spec = WorldSpec(id, entry_point, params, doc)
+    spec = WorldSpec(id, entry_point, params, doc, bool(seeded), **extras)
+    spec = replace(spec, evaluation=spec.check(evaluation or {}, "evaluation"))
     if id in _REGISTRY and _REGISTRY[id] != spec:
         raise RegistryError(f"world {id} is already registered with {_REGISTRY[id].entry_point}")
     _REGISTRY[id] = spec
@@ -190,13 +239,34 @@ def make(id: str, **params: Any) -> Any:
     """
     entry = spec(id)
     kwargs = entry.check(params)
-    module, _, attr = entry.entry_point.partition(":")
-    factory: Any = importlib.import_module(module)
-    for part in attr.split("."):
-        factory = getattr(factory, part)
-    world = factory(**{k: v for k, v in kwargs.items() if v is not None})
+    world = load(entry.entry_point)(**{k: v for k, v in kwargs.items() if v is not None})
     world.spec = replace(entry, kwargs=kwargs)
     return world
+
+
+def demonstrator(id: str, name: str, **kwargs: Any) -> Any:
+    """The scripted teacher ``name`` that the world ``id`` registers (a ``choose(current, features)``
+    protocol built with ``kwargs``), so that recipes find a world's own teachers by id. A world
+    that registers none, or not that one, is refused with the names it has."""
+    entry = spec(id)
+    known = dict(load(entry.demonstrators)()) if entry.demonstrators else {}
+    if name not in known:
+        raise RegistryError(f"world {id} registers no demonstrator {name!r}; it has {sorted(known)}")
+    return known[name](**kwargs)
+
+
+def parse_params(items: list[str], option: str = "--param") -> dict[str, Any]:
+    """World parameters given on a command line as ``KEY=VALUE``, each value JSON (``servo_noise=true``, ``tick_s=0.05``)."""
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise RegistryError(f"{option}: expected KEY=VALUE, got {item!r}")
+        try:
+            out[key] = json.loads(value)
+        except ValueError:
+            raise RegistryError(f"{option} {key}: {value!r} is not a JSON value (true, 0.05, ...)") from None
+    return out
 
 
 def check_named(named: Any, where: str = "world") -> dict[str, Any]:

@@ -18,7 +18,7 @@ from hfa.behaviors.atomic import ATOMIC, make_atomic
 from hfa.behaviors.base import Behavior
 from hfa.errors import Error, FeatureError, UnboundParameter
 from hfa.features import Feature, check_vector
-from hfa.world import GroundTruth, Motion, Shape, Truth, Views, World
+from hfa.world import EnvStep, Focus, GroundTruth, GymEnvironment, Motion, Shape, Truth, Views, World
 
 
 class ScriptedBehaviour(Behavior):
@@ -175,8 +175,9 @@ def check_world(world: World, *, seed: int = 0, n_ticks: int = 3) -> None:
     valid, and ``measure`` every parameterised one bound to every target, while a binding to an
     unknown target raises KeyError; every declared behaviour is a registered atomic behaviour that
     runs in the world; a seeded reset is repeatable, every named start is accepted, a tick
-    advances the clock by ``tick_s``; the optional ground truth and views give what they declare;
-    ``close`` is safe twice.
+    advances the clock by ``tick_s``; the optional ground truth and views give what they declare; a
+    Gymnasium environment's observation is in its space and its last step an :class:`EnvStep`, none
+    after a reset; ``close`` is safe twice.
     """
     try:
         _check_world(world, seed, n_ticks)
@@ -233,5 +234,29 @@ def _check_world(world: World, seed: int, n_ticks: int) -> None:
                 raise Error(f"{name}: frame {key!r} must be an (H, W, 3) uint8 array")
         if not all(isinstance(s, Shape) for s in world.scene()):
             raise Error(f"{name}: scene() must give hfa.world.Shape s")
+        captions = world.captions()
+        if not (isinstance(captions, dict) and set(captions) <= set(world.frames()) and all(isinstance(c, str) for c in captions.values())):
+            raise Error(f"{name}: captions() must map names of frames to strings, got {captions!r}")
+        if not (world.focus() is None or isinstance(world.focus(), Focus)):
+            raise Error(f"{name}: focus() must give an hfa.world.Focus or None, got {world.focus()!r}")
+    if isinstance(world, GymEnvironment):
+        _check_gym(world, name, seed)
     world.close()
     world.close()
+
+
+def _check_gym(world: GymEnvironment, name: str, seed: int) -> None:
+    try:
+        world.env_spec()
+    except ValueError:  # settings no environment has, named in the message: allowed
+        pass
+    for when in ("after ticks", "after a reset"):
+        if when == "after a reset":
+            world.reset(seed=seed)
+        step = world.last_step()
+        if not isinstance(step, EnvStep):
+            raise Error(f"{name}: last_step() {when} must return an hfa.world.EnvStep, got {step!r}")
+        if not world.observation_space.contains(world.env_observation()):
+            raise Error(f"{name}: env_observation() {when} is not in observation_space {world.observation_space}")
+    if step != EnvStep(None, 0.0, False, False):
+        raise Error(f"{name}: last_step() after a reset must be EnvStep(None, 0.0, False, False), got {world.last_step()!r}")

@@ -9,19 +9,22 @@ is visible, the same features the simulated humanoid reports. The ball sits at t
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
 import numpy as np
 
+from hfa.demonstrators import STOP_DISTANCE_M, StopWhenBig, pinhole_ball_size
 from hfa.features import Feature, boolean, continuous
 from hfa.registry import Param, register
-from hfa.world import GroundTruth, Motion, Shape, Truth, Views, World
+from hfa.world import Focus, GroundTruth, Motion, Shape, Truth, Views, World
 
 IMAGE_WIDTH_PX = 640
 IMAGE_HEIGHT_PX = 480
 FOCAL_PX = (IMAGE_WIDTH_PX / 2) / math.tan(math.radians(45))
 NOT_VISIBLE_X = -1.0
 """Value of ``ball_x`` when the ball is out of view (documented in docs/decisions.md)."""
+PILLAR_HEIGHT_M = 0.36
+"""Where the ball sits in the drawn scene (only drawn: the toy's camera sees the ball wherever it is)."""
 
 FEATURES = (continuous("ball_x"), continuous("ball_size"), boolean("ball_visible"))
 START_POSES: dict[int, tuple[float, float, float]] = {
@@ -42,12 +45,14 @@ class ToyBody:
         self.motion = Motion(motion)
 
 
+BALL_RADIUS_M = 0.05
+"""The ball's radius by default (the humanoid's field has the same ball)."""
 PARAMS = (
     Param("tick_s", "float", 0.1, 0.001, 1.0, doc="seconds per tick"),
     Param("forward_m_s", "float", 0.08, 0.0, 2.0, doc="walking speed, m/s"),
     Param("turn_deg_s", "float", 30.0, 0.0, 360.0, doc="turning rate, degrees/s"),
     Param("drift_deg_s", "float", 6.0, 0.0, 90.0, doc="largest heading drift while walking, degrees/s"),
-    Param("ball_radius_m", "float", 0.05, 0.001, 1.0, doc="radius of the ball, m"),
+    Param("ball_radius_m", "float", BALL_RADIUS_M, 0.001, 1.0, doc="radius of the ball, m"),
     Param("reach_m", "float", 0.15, 0.001, 2.0, doc="distance at which the ball counts as reached, m"),
 )
 """The toy world's parameters with their ranges (hfa/Toy-v0), checked by the registry and the constructor."""
@@ -66,7 +71,7 @@ class ToyWorld(World, GroundTruth, Views):
     """
 
     def __init__(self, *, tick_s: float = 0.1, forward_m_s: float = 0.08, turn_deg_s: float = 30.0,
-                 drift_deg_s: float = 6.0, ball_radius_m: float = 0.05, reach_m: float = 0.15) -> None:
+                 drift_deg_s: float = 6.0, ball_radius_m: float = BALL_RADIUS_M, reach_m: float = 0.15) -> None:
         given = {"tick_s": tick_s, "forward_m_s": forward_m_s, "turn_deg_s": turn_deg_s, "drift_deg_s": drift_deg_s,
                  "ball_radius_m": ball_radius_m, "reach_m": reach_m}
         for param in PARAMS:  # the ranges hfa/Toy-v0 declares, so a world built directly is held to them too
@@ -160,8 +165,16 @@ class ToyWorld(World, GroundTruth, Views):
         return {"top": image}
 
     def scene(self) -> tuple[Shape, ...]:
-        return (Shape("ball", "sphere", (self.ball_radius_m,), (0.0, 0.0, self.ball_radius_m), rgba=(1.0, 0.45, 0.0, 1.0)),
-                Shape("robot", "box", (0.12, 0.08, 0.3), (self.x, self.y, 0.15), yaw=self.yaw, rgba=(0.9, 0.9, 0.9, 1.0)))
+        """The field, the ball on its pillar at the origin, and the robot as a blue box with a nose (blue stands out)."""
+        nose = (self.x + 0.06 * math.cos(self.yaw), self.y + 0.06 * math.sin(self.yaw), 0.36)
+        return (Shape("ground", "box", (6.0, 6.0, 0.002), (0.0, 0.0, 0.0), rgba=(0.18, 0.5, 0.18, 1.0)),
+                Shape("pillar", "cylinder", (0.03, PILLAR_HEIGHT_M), (0.0, 0.0, PILLAR_HEIGHT_M / 2), rgba=(0.22, 0.62, 0.26, 1.0)),
+                Shape("ball", "sphere", (self.ball_radius_m,), (0.0, 0.0, PILLAR_HEIGHT_M), rgba=(1.0, 0.45, 0.0, 1.0)),
+                Shape("robot", "box", (0.08, 0.12, 0.4), (self.x, self.y, 0.2), yaw=self.yaw, rgba=(0.16, 0.35, 0.9, 1.0)),
+                Shape("nose", "box", (0.04, 0.04, 0.04), nose, yaw=self.yaw, rgba=(0.16, 0.16, 0.16, 1.0)))
+
+    def focus(self) -> Focus:
+        return Focus(self.x, self.y, self.yaw, distance=1.2)
 
     def observe(self) -> dict[str, Any]:
         b, d = self.bearing(), self.distance()
@@ -184,6 +197,18 @@ class ToyWorld(World, GroundTruth, Views):
         self._time_s += dt
 
 
+def stop_when_big(**kwargs: Any) -> StopWhenBig:
+    """The hierarchy's stop teacher in the toy: the ball (of the default radius) as big as from ``STOP_DISTANCE_M``."""
+    size = pinhole_ball_size(STOP_DISTANCE_M, focal_px=FOCAL_PX, ball_radius_m=BALL_RADIUS_M)
+    return StopWhenBig(stop_size_px=size, **kwargs)
+
+
+def demonstrators() -> dict[str, Callable[..., Any]]:
+    """The teachers ``hfa/Toy-v0`` registers (its ``demonstrators`` entry point)."""
+    return {"stop_when_big": stop_when_big}
+
+
 def register_worlds() -> None:
     """Entry point of the ``hfa.worlds`` group: the toy world's id."""
-    register("hfa/Toy-v0", "hfa.toy:ToyWorld", doc="The kinematic toy ball-servoing world (no physics).", params=PARAMS)
+    register("hfa/Toy-v0", "hfa.toy:ToyWorld", doc="The kinematic toy ball-servoing world (no physics).", params=PARAMS,
+             demonstrators="hfa.toy:demonstrators")

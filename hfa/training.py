@@ -28,6 +28,8 @@ class Trainer:
         self.world = world
         self.mode = "training"
         self.bindings = check_bindings(automaton, world, bindings)
+        if world.spec is not None:  # what it learns from now on is this world's
+            automaton.world = world.spec.to_dict()
         automaton.start(world, self.bindings)
 
     def restart(self, bindings: Mapping[str, str] | None = None) -> None:
@@ -37,13 +39,17 @@ class Trainer:
         self.automaton.stop(self.world)
         self.automaton.start(self.world, self.bindings)
 
-    def direct(self, state: str) -> list[Example]:
-        """The demonstrator asks for ``state``: store examples and switch to it."""
+    def direct(self, state: str, *, seen: Mapping[str, Any] | None = None) -> list[Example]:
+        """The demonstrator asks for ``state``: store examples and switch to it.
+
+        ``seen``: the world's features the demonstrator decided from (default: now); the transition example holds them.
+        """
         auto = self.automaton
         if state not in auto.state_names:
             raise Error(f"automaton {auto.name!r} has no state {state!r}; states: {list(auto.state_names)}")
         vector = auto.observe(self.world)
-        added = auto.examples.record(auto.current, state, vector, time_s=self.world.time_s, correction=self.mode == "testing")
+        added = auto.examples.record(auto.current, state, vector, time_s=self.world.time_s, correction=self.mode == "testing",
+                                     seen=None if seen is None else auto.observe(self.world, seen))
         if self.mode == "testing":
             self.mode = "training"
         auto.switch(self.world, state)

@@ -9,8 +9,12 @@ consumers test ``isinstance``, never guess at attributes):
   judging a run only (evaluation, scripted teachers' end tests, the panel's readouts), never for
   features: what an automaton decides on comes through :meth:`World.observe` and
   :meth:`World.measure` only.
-* :class:`Views` gives pictures for people: camera or frame images as arrays, and a scene of plain
-  shapes that a viewer can draw without knowing the simulator.
+* :class:`Views` gives pictures for people: camera or frame images as arrays (with a caption
+  each), a scene of plain shapes that a viewer can draw without knowing the simulator, and the
+  point a viewer's camera follows.
+* :class:`GymEnvironment` says which Gymnasium environment the world is, and what its last tick
+  was in that environment's terms (observation, action, reward, end), so that a demonstration's
+  runs can be written as an offline dataset (``hfa export``).
 
 Worlds are found by id through :mod:`hfa.registry`.
 """
@@ -18,6 +22,7 @@ Worlds are found by id through :mod:`hfa.registry`.
 from __future__ import annotations
 
 import enum
+import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Mapping, Protocol
@@ -26,6 +31,8 @@ from hfa.features import Feature
 
 if TYPE_CHECKING:
     import numpy as np
+    from gymnasium.envs.registration import EnvSpec
+    from gymnasium.spaces import Space
 
     from hfa.registry import WorldSpec
 
@@ -154,6 +161,9 @@ class Shape:
         position: Centre ``(x, y, z)``.
         yaw: Heading about the vertical axis.
         rgba: Colour, each 0..1.
+        orientation: A full orientation as a unit quaternion ``(w, x, y, z)``, for things that
+            tilt (a walking robot's links); it replaces ``yaw`` when given. A cylinder's axis is
+            its local z.
     """
 
     name: str
@@ -162,11 +172,38 @@ class Shape:
     position: tuple[float, float, float]
     yaw: float = 0.0
     rgba: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
+    orientation: tuple[float, float, float, float] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
-        return {"name": self.name, "kind": self.kind, "size": list(self.size), "position": list(self.position),
-                "yaw": self.yaw, "rgba": list(self.rgba)}
+        out = {"name": self.name, "kind": self.kind, "size": list(self.size), "position": list(self.position),
+               "yaw": self.yaw, "rgba": list(self.rgba)}
+        if self.orientation is not None:
+            out["orientation"] = list(self.orientation)
+        return out
+
+    def wxyz(self) -> tuple[float, float, float, float]:
+        """The orientation as a unit quaternion ``(w, x, y, z)`` (from ``yaw`` unless given)."""
+        if self.orientation is not None:
+            return self.orientation
+        return (math.cos(self.yaw / 2), 0.0, 0.0, math.sin(self.yaw / 2))
+
+
+@dataclass(frozen=True)
+class Focus:
+    """Where a viewer's camera looks: the body it follows, and from how far.
+
+    Attributes:
+        x, y: The body's position on the ground, in the scene's frame and units.
+        yaw: Its heading; a follow camera stands behind it.
+        distance: How far behind (and, by half as much, above) the camera stands, in the scene's
+            units: about a metre for a humanoid, a few cells for a grid world.
+    """
+
+    x: float
+    y: float
+    yaw: float = 0.0
+    distance: float = 1.2
 
 
 class Views(ABC):
@@ -179,3 +216,55 @@ class Views(ABC):
     @abstractmethod
     def scene(self) -> tuple[Shape, ...]:
         """The scene as plain shapes."""
+
+    def captions(self) -> dict[str, str]:
+        """A line under each frame, by the frame's name, saying what it shows (default: none).
+
+        Made from the same state as :meth:`frames`, so that a caption never contradicts its image.
+        """
+        return {}
+
+    def focus(self) -> Focus | None:
+        """What a viewer's camera follows (the robot, the agent), or None for a camera that stays put."""
+        return None
+
+@dataclass(frozen=True)
+class EnvStep:
+    """What the last tick was in a Gymnasium environment's terms.
+
+    Attributes:
+        action: The environment's action index the tick performed; None if it performed none
+            (an automaton's start state idling in a world whose ticks without an action do not step).
+        reward: The environment's reward for the tick (0 if it did not step).
+        terminated, truncated: The environment's episode ends, as its ``step`` reports them.
+    """
+
+    action: int | None
+    reward: float
+    terminated: bool
+    truncated: bool
+
+
+class GymEnvironment(ABC):
+    """Optional interface: a world that is a registered Gymnasium environment, for datasets of its runs.
+
+    One tick is one ``step`` of the environment (or, with :attr:`EnvStep.action` None, a tick that
+    performed no action); the observations are the environment's own.
+    """
+
+    @abstractmethod
+    def env_spec(self) -> "EnvSpec":
+        """The environment, with the arguments that make it this world; ValueError names what no environment has."""
+
+    @property
+    @abstractmethod
+    def observation_space(self) -> "Space":
+        """The space of :meth:`env_observation`."""
+
+    @abstractmethod
+    def env_observation(self) -> Any:
+        """The environment's observation now."""
+
+    @abstractmethod
+    def last_step(self) -> EnvStep:
+        """What the last tick did in the environment (after a reset: no action, no reward, not ended)."""

@@ -24,7 +24,9 @@ def describe(world_id: str) -> dict[str, Any]:
         return {**out, "error": f"{type(exc).__name__}: {exc}"}
     try:
         out.update(features=[f.to_dict() for f in world.features], targets=list(world.targets), behaviors=list(world.behaviors),
-                   starts=world.starts, tick_s=world.tick_s)
+                   starts=world.starts, tick_s=world.tick_s,
+                   demonstrators=sorted(registry.load(entry.demonstrators)()) if entry.demonstrators else [],
+                   oracle=entry.oracle or None)
     finally:
         world.close()
     return out
@@ -54,6 +56,8 @@ def _run(args: argparse.Namespace) -> int:
         print("  targets:   " + (", ".join(w["targets"]) or "-"))
         print("  behaviors: " + ", ".join(w["behaviors"]))
         print("  starts:    " + (", ".join(w["starts"]) or "drawn from the seed"))
+        if w["demonstrators"] or w["oracle"]:
+            print("  teachers:  " + (", ".join(w["demonstrators"]) or "-") + (f"; oracle (privileged) {w['oracle']}" if w["oracle"] else ""))
     return 0
 
 

@@ -8,6 +8,10 @@ from humanoid.errors import DependencyNotInstalled, Error
 
 _gymnasium.register(id="humanoid/BallServo-v0", entry_point="humanoid.env:BallServoEnv")
 
+EVAL_PIXEL_NOISE_SD = 12.0
+"""The cameras' pixel noise (sd, 0..255 units) evaluations use unless told otherwise, so that trials
+from one start differ: about what a real camera's sensor noise looks like in the blob thresholds."""
+
 
 def register_worlds() -> None:
     """Entry point of the ``hfa.worlds`` group: the ball field, without loading the simulator.
@@ -17,12 +21,14 @@ def register_worlds() -> None:
     """
     from hfa.registry import Param, register
 
-    register("humanoid/BallField-v1", "humanoid.world:ball_field", doc="The simulated KHR-3HV on the paper's ball field (pybullet).", params=(
+    register("humanoid/BallField-v1", "humanoid.world:ball_field", doc="The simulated KHR-3HV on the paper's ball field (pybullet).",
+             seeded=False, evaluation={"pixel_noise_sd": EVAL_PIXEL_NOISE_SD}, demonstrators="humanoid.teachers:demonstrators",
+             oracle="humanoid.oracle:BallServoOracle", params=(
         Param("tick_s", "float", 0.1, 0.001, 1.0, doc="seconds per tick, a whole number of physics steps"),
         Param("vision_hz", "float", 10.0, 0.1, 100.0, doc="vision frames per simulated second"),
-        Param("servo_noise", "bool", False, doc="run-to-run variation of the servos"),
+        Param("servo_noise", "bool", False, doc="run-to-run variation of the servos", noise="body"),
         Param("ball_height_m", "float", None, 0.0, 2.0, doc="height of the ball's centre (default: the camera's height)"),
-        Param("pixel_noise_sd", "float", 0.0, 0.0, 255.0, doc="the cameras' pixel noise, 0..255 units"),
+        Param("pixel_noise_sd", "float", 0.0, 0.0, 255.0, doc="the cameras' pixel noise, 0..255 units", noise="sensor"),
     ))
 
 # The simulator (pybullet, pinocchio) loads on first use, so ``hfa`` and its other commands start

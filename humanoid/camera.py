@@ -105,12 +105,43 @@ def render(client_id: int, pose, window: Window) -> np.ndarray:
     return np.asarray(out[2], dtype=np.uint8).reshape(window.height_px, window.width_px, 4)[:, :, :3]
 
 
-def project(point_m, pose) -> tuple[float, float] | None:
-    """Native pixel ``(u, v)`` of a world point seen from ``pose``; None if it is behind the camera."""
+def _in_camera_frame(point_m, pose) -> tuple[float, float, float]:
+    """A world point in the camera frame of ``pose`` (x along the optical axis, y left, z up)."""
     pos, quat = pose
     d = [float(a) - float(b) for a, b in zip(point_m, pos)]
     R = rotation_matrix(quat).tolist()  # R^T d written out: a BLAS product's rounding differs by CPU
     x, y, z = (R[0][i] * d[0] + R[1][i] * d[1] + R[2][i] * d[2] for i in range(3))
+    return x, y, z
+
+
+def project(point_m, pose) -> tuple[float, float] | None:
+    """Native pixel ``(u, v)`` of a world point seen from ``pose``; None if it is behind the camera."""
+    x, y, z = _in_camera_frame(point_m, pose)
     if x <= NEAR_M:
         return None
     return (NATIVE_WIDTH_PX / 2 - FOCAL_PX * y / x, NATIVE_HEIGHT_PX / 2 - FOCAL_PX * z / x)
+
+
+CULL_MARGIN_PX = 2.0
+"""Native pixels added around a window by :func:`sphere_may_be_seen` (for the renderer's rounding)."""
+
+
+def sphere_may_be_seen(centre_m, radius_m: float, pose, window: Window) -> bool:
+    """False only if the sphere lies wholly outside the frustum of ``window`` seen from ``pose``
+    (grown by :data:`CULL_MARGIN_PX` and a millimetre of radius), so no pixel of it can be rendered.
+
+    The frustum's side planes pass through the camera: the sphere is outside one if its centre is
+    more than the radius beyond it. A sphere near a corner can be outside the frustum yet not
+    beyond any one plane; then this says True (render), never the reverse.
+    """
+    x, y, z = _in_camera_frame(centre_m, pose)
+    r = radius_m + 1e-3
+    if x < NEAR_M - r:
+        return False
+    cx, cy, m = NATIVE_WIDTH_PX / 2, NATIVE_HEIGHT_PX / 2, CULL_MARGIN_PX
+    # (a, b, s): the plane a * x + b * s >= 0 bounds the view, s the sideways (y) or upward (z) coordinate.
+    for a, b, s in ((cx - (window.u0 - m), -FOCAL_PX, y), ((window.u1 + m) - cx, FOCAL_PX, y),
+                    (cy - (window.v0 - m), -FOCAL_PX, z), ((window.v1 + m) - cy, FOCAL_PX, z)):
+        if a * x + b * s < -r * math.sqrt(a * a + b * b):
+            return False
+    return True

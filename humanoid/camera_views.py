@@ -25,7 +25,7 @@ def write_views(world, out_path: str | os.PathLike, *, caption: str = "") -> Pat
     import matplotlib.pyplot as plt
     from matplotlib.patches import Rectangle
 
-    from humanoid.blobs import largest_blob, orange_mask
+    from humanoid.blobs import largest_orange_blob
     from humanoid.camera import Window, render
     from humanoid.vision import MASTER, SLAVE
 
@@ -35,7 +35,7 @@ def write_views(world, out_path: str | os.PathLike, *, caption: str = "") -> Pat
     for ax, name in zip(axes, (MASTER, SLAVE)):
         rgb = render(world.client_id, poses[name], window)
         ax.imshow(rgb, extent=(0, 640, 480, 0))
-        blob = largest_blob(orange_mask(rgb))
+        blob = largest_orange_blob(rgb)
         label = "no ball"
         if blob is not None:
             k = 1.0 / window.scale

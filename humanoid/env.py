@@ -4,11 +4,14 @@
 
 The same :class:`~humanoid.world.HumanoidWorld` the automata run in: an action starts one of the
 atomic behaviours (walk_forward, turn_left, turn_right, stop) exactly as an automaton's transition
-would, and the observation is the vision features.
+would, and the observation is the vision features. The functions below say what a world's state is
+in the environment's terms; the world uses them too, to be this environment (``env_spec``), so
+that a demonstration in ``humanoid/BallField-v1`` can be written as a dataset of it.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import gymnasium as gym
@@ -16,6 +19,7 @@ import numpy as np
 from gymnasium import spaces
 
 from hfa.behaviors.atomic import make_atomic
+from hfa.world import Motion
 from humanoid.camera import NATIVE_HEIGHT_PX, NATIVE_WIDTH_PX, Window, render
 from humanoid.field import START_POSES
 from humanoid.vision import MASTER, NOT_MEASURED_M, NOT_VISIBLE_X_PX, StereoVision
@@ -23,12 +27,55 @@ from humanoid.world import HumanoidWorld
 
 ACTIONS = ("walk_forward", "turn_left", "turn_right", "stop")
 """Action ``i`` runs the atomic behaviour ``ACTIONS[i]``."""
+ID = "humanoid/BallServo-v0"
+TIME_LIMIT_S = 60.0
 
 _BOUNDS = {
     "ball_x": (NOT_VISIBLE_X_PX, NATIVE_WIDTH_PX),
     "ball_size": (0.0, NATIVE_WIDTH_PX * NATIVE_HEIGHT_PX),
     "ball_distance_m": (NOT_MEASURED_M, np.inf),
 }
+
+
+def observation_space(world: HumanoidWorld) -> spaces.Dict:
+    """Continuous features as float32 Boxes of shape (1,), categorical ones as Discrete indices into their values."""
+    return spaces.Dict({f.name: spaces.Discrete(len(f.values)) if f.kind == "categorical" else spaces.Box(*_BOUNDS[f.name], shape=(1,), dtype=np.float32)
+                        for f in world.features})
+
+
+def observation(world: HumanoidWorld) -> dict[str, Any]:
+    """The world's vision features as an observation of :func:`observation_space`."""
+    values = world.observe()
+    return {f.name: f.values.index(values[f.name]) if f.kind == "categorical" else np.array([values[f.name]], dtype=np.float32)
+            for f in world.features}
+
+
+def outcome(world: HumanoidWorld, time_limit_s: float) -> tuple[float, bool, bool]:
+    """Reward, terminated, truncated after a tick: 1 on reaching the ball; ends on reaching or falling; cut at the limit."""
+    reached = world.reached()
+    terminated = reached or world.fallen()
+    return float(reached), terminated, not terminated and world.time_s >= time_limit_s - 1e-9
+
+
+def env_spec(world: HumanoidWorld) -> gym.envs.registration.EnvSpec:
+    """The spec of this environment that runs as ``world`` does; ValueError names a world setting it cannot have."""
+    vision = StereoVision(noise_sd=world.vision.noise_sd)
+    fixed = {"tick_s": (world.tick_s, 0.1), "vision_hz": (world.vision_hz, 10.0), "ball_height_m": (world.ball_height_m, None),
+             "lesions": (world.lesions, None),
+             **{f"vision.{k}": (getattr(world.vision, k), getattr(vision, k)) for k in ("render_width_px", "window_px", "windowed", "stereo")}}
+    for name, (value, default) in fixed.items():
+        if value != default:
+            raise ValueError(f"{ID} runs with {name}={default!r}; this world has {name}={value!r}")
+    return dataclasses.replace(gym.spec(ID), kwargs={"noise_sd": world.vision.noise_sd, "servo_noise": world.servo_noise,
+                                                    "time_limit_s": TIME_LIMIT_S})
+
+
+_ACTION_OF = {Motion.FORWARD: "walk_forward", Motion.LEFT: "turn_left", Motion.RIGHT: "turn_right", Motion.STOP: "stop"}
+
+
+def action_of(motion: Motion) -> int:
+    """The action whose behaviour commands ``motion``."""
+    return ACTIONS.index(_ACTION_OF[motion])
 
 
 class BallServoEnv(gym.Env):
@@ -55,7 +102,7 @@ class BallServoEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, *, start=None, time_limit_s: float = 60.0, noise_sd: float = 0.0, servo_noise: bool = False, render_mode: str | None = None):
+    def __init__(self, *, start=None, time_limit_s: float = TIME_LIMIT_S, noise_sd: float = 0.0, servo_noise: bool = False, render_mode: str | None = None):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
         if not isinstance(time_limit_s, (int, float)) or not time_limit_s > 0:
@@ -65,24 +112,9 @@ class BallServoEnv(gym.Env):
         self.render_mode = render_mode
         self.world = HumanoidWorld(vision=StereoVision(noise_sd=noise_sd), servo_noise=servo_noise)
         self.action_space = spaces.Discrete(len(ACTIONS))
-        self.observation_space = spaces.Dict(
-            {
-                f.name: spaces.Discrete(len(f.values))
-                if f.kind == "categorical"
-                else spaces.Box(*_BOUNDS[f.name], shape=(1,), dtype=np.float32)
-                for f in self.world.features
-            }
-        )
+        self.observation_space = observation_space(self.world)
         self._behavior = None
         self._needs_reset = True
-
-    def _observation(self) -> dict[str, Any]:
-        values = self.world.observe()
-        out = {}
-        for f in self.world.features:
-            v = values[f.name]
-            out[f.name] = f.values.index(v) if f.kind == "categorical" else np.array([v], dtype=np.float32)
-        return out
 
     def _info(self) -> dict[str, Any]:
         return {"time_s": self.world.time_s, "ball_distance_m": self.world.ball_distance_m(), "fallen": self.world.fallen()}
@@ -99,7 +131,7 @@ class BallServoEnv(gym.Env):
         self.world.reset(seed=int(self.np_random.integers(2**32)), options={"start": start})
         self._behavior = None
         self._needs_reset = False
-        return self._observation(), self._info()
+        return observation(self.world), self._info()
 
     def step(self, action):
         """Run ``ACTIONS[action]`` for one tick (0.1 s)."""
@@ -116,10 +148,8 @@ class BallServoEnv(gym.Env):
         else:
             self._behavior.pulse(self.world)
         self.world.tick()
-        reached = self.world.reached()
-        terminated = reached or self.world.fallen()
-        truncated = not terminated and self.world.time_s >= self.time_limit_s - 1e-9
-        return self._observation(), float(reached), terminated, truncated, self._info()
+        reward, terminated, truncated = outcome(self.world, self.time_limit_s)
+        return observation(self.world), reward, terminated, truncated, self._info()
 
     def render(self):
         """The master camera's view as an RGB array (``render_mode="rgb_array"``)."""

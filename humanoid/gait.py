@@ -218,12 +218,14 @@ class Gait:
         self._q = self._solve(self._q)
         targets = self.joint_targets()
         if gyro_rad_s is not None:
-            targets[self._roll_joints] += self.params.gyro_roll_gain * gyro_rad_s[0]
+            offset = self.params.gyro_roll_gain * gyro_rad_s[0]
+            for i in self._roll_joints:  # two scalar additions: fancy indexing cost 4-14 us here
+                targets[i] += offset
         return targets
 
     def joint_targets(self) -> np.ndarray:
         """The latest joint targets, in :func:`humanoid.urdf.joint_names` order."""
-        return self._q[self._q_index].copy()
+        return self._q[self._q_index]  # a copy: fancy indexing always copies
 
     @property
     def trunk_pitch_rad(self) -> float:

@@ -114,8 +114,11 @@ def _rotate(attitude: list[float], rx: float, ry: float, rz: float) -> list[floa
         return attitude
     x, y, z = rx / angle, ry / angle, rz / angle
     s, c = math.sin(angle), 1.0 - math.cos(angle)
-    d = (1.0 - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y,
-         c * x * y + s * z, 1.0 - c * (x * x + z * z), c * y * z - s * x,
-         c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y))
-    a = attitude
-    return [a[3 * i] * d[j] + a[3 * i + 1] * d[3 + j] + a[3 * i + 2] * d[6 + j] for i in range(3) for j in range(3)]
+    d0, d1, d2 = 1.0 - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y
+    d3, d4, d5 = c * x * y + s * z, 1.0 - c * (x * x + z * z), c * y * z - s * x
+    d6, d7, d8 = c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y)
+    a0, a1, a2, a3, a4, a5, a6, a7, a8 = attitude
+    # The product written out: a comprehension over the indices took 2.5 times as long.
+    return [a0 * d0 + a1 * d3 + a2 * d6, a0 * d1 + a1 * d4 + a2 * d7, a0 * d2 + a1 * d5 + a2 * d8,
+            a3 * d0 + a4 * d3 + a5 * d6, a3 * d1 + a4 * d4 + a5 * d7, a3 * d2 + a4 * d5 + a5 * d8,
+            a6 * d0 + a7 * d3 + a8 * d6, a6 * d1 + a7 * d4 + a8 * d7, a6 * d2 + a7 * d5 + a8 * d8]

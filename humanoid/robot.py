@@ -130,6 +130,7 @@ class Robot:
         hip_centre = (0.0, 0.0, params.hip_z_m - params.hip_yaw_to_pitch_m)
         self.gait = Gait(self.kinematics, hip_centre, params.hip_spacing_y_m, gait_params)
         self._gait_steps = max(1, round(max(GAIT_PERIOD_S, self.link.frame_period_s) / PHYSICS_DT))
+        self._latency_steps = max(1, round(self.link.latency_s / PHYSICS_DT))
         self.reset_pose(0.0, 0.0, 0.0)
 
     def reset_pose(self, x: float, y: float, yaw: float) -> None:
@@ -161,7 +162,7 @@ class Robot:
         """One physics step of the robot side; the caller then runs ``p.stepSimulation``."""
         if self._step_count % self._gait_steps == 0:
             targets = self.gait.tick(self._gait_steps * PHYSICS_DT, self.imu.gyro_rad_s, self.imu.heading_rad)
-            arrival = self._step_count + max(1, round(self.link.latency_s / PHYSICS_DT))
+            arrival = self._step_count + self._latency_steps
             self._in_flight.append((arrival, targets))
         while self._in_flight and self._in_flight[0][0] <= self._step_count:
             self.servos.set_targets(self._in_flight.pop(0)[1])
@@ -190,9 +191,10 @@ class Robot:
 
     def base_pose(self) -> tuple[float, float, float]:
         """Ground-truth x, y and heading (yaw of the torso's forward axis), for evaluation only."""
-        position, quat = self.link_pose("torso")
-        forward = rotation_matrix(quat)[:, 0]
-        return float(position[0]), float(position[1]), math.atan2(float(forward[1]), float(forward[0]))
+        (x, y, _), (qx, qy, qz, qw) = self._p.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client_id)
+        # The torso's forward axis is the first column of its rotation matrix (humanoid.quat.rotation_matrix),
+        # written out on floats: it runs every tick of every evaluation.
+        return x, y, math.atan2(2 * (qx * qy + qz * qw), 1 - 2 * (qy * qy + qz * qz))
 
     def fallen(self) -> bool:
         """Whether the IMU says the torso has tipped over."""

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from hfa.features import Feature, boolean, categorical, continuous
-from humanoid.blobs import largest_blob, orange_mask
-from humanoid.camera import NATIVE_HEIGHT_PX, NATIVE_WIDTH_PX, FOCAL_PX, Window, render
+from humanoid.blobs import largest_orange_blob
+from humanoid.camera import NATIVE_HEIGHT_PX, NATIVE_WIDTH_PX, FOCAL_PX, Window, render, sphere_may_be_seen
 
 MASTER = "left"
 SLAVE = "right"
@@ -118,11 +118,15 @@ class StereoVision:
         self._last: dict[str, Blob | None] = {MASTER: None, SLAVE: None}
         self._n_frames = 0
 
-    def sense(self, client_id: int, camera_poses) -> Sighting:
+    def sense(self, client_id: int, camera_poses, *, orange_sphere=None) -> Sighting:
         """Look for the ball: the master first, the slave only if the master does not see it.
 
         Args:
             camera_poses: ``{"left": (pos, quat_wxyz), "right": ...}`` as ``Robot.camera_poses()``.
+            orange_sphere: ``(centre_m, radius_m)`` of the scene's only orange object, if the
+                caller (the world that built the scene) knows it. A frame whose view the sphere
+                cannot reach is then not rendered: it would hold no orange pixel, so the answer
+                is the same. Not used with noise, which can turn any pixel orange.
         """
         if self._rng is None:
             self.reset()
@@ -130,10 +134,11 @@ class StereoVision:
         if missing:
             raise ValueError(f"camera_poses: missing cameras {sorted(missing)}")
         self._n_frames = 0
-        blob = self._look(client_id, MASTER, camera_poses[MASTER])
+        cull = orange_sphere if self.noise_sd == 0 else None
+        blob = self._look(client_id, MASTER, camera_poses[MASTER], cull)
         camera, distance = "master", None
         if blob is None or self.stereo:
-            slave = self._look(client_id, SLAVE, camera_poses[SLAVE])
+            slave = self._look(client_id, SLAVE, camera_poses[SLAVE], cull)
             if blob is None:
                 blob, camera = slave, "slave" if slave is not None else "none"
             elif slave is not None:
@@ -143,15 +148,15 @@ class StereoVision:
                 distance = FOCAL_PX * baseline_m / disparity_px if disparity_px > 0.5 else None
         return Sighting(camera=camera, blob=blob, stereo_distance_m=distance, n_frames=self._n_frames)
 
-    def _look(self, client_id: int, name: str, pose) -> Blob | None:
+    def _look(self, client_id: int, name: str, pose, cull) -> Blob | None:
         last = self._last[name]
         blob = None
         if self.windowed and last is not None:
             window = self._window_around(last)
             if window is not None:
-                blob = self._detect(client_id, pose, window)
+                blob = self._detect(client_id, pose, window, cull)
         if blob is None:
-            blob = self._detect(client_id, pose, self._full)
+            blob = self._detect(client_id, pose, self._full, cull)
         self._last[name] = blob
         return blob
 
@@ -169,14 +174,17 @@ class StereoVision:
         v0 = min(max((blob.v0 + blob.v1) / 2 - side / 2, 0.0), NATIVE_HEIGHT_PX - side)
         return Window(u0, v0, u0 + side, v0 + side, n_px, n_px)
 
-    def _detect(self, client_id: int, pose, window: Window) -> Blob | None:
-        """The largest orange blob in ``window``; None if there is none or it may extend beyond it."""
+    def _detect(self, client_id: int, pose, window: Window, cull) -> Blob | None:
+        """The largest orange blob in ``window``; None if there is none or it may extend beyond it
+        (or if ``cull``, an orange sphere, cannot be in view)."""
+        if cull is not None and not sphere_may_be_seen(cull[0], cull[1], pose, window):
+            return None
         rgb = render(client_id, pose, window)
         self._n_frames += 1
         if self.noise_sd > 0:
             noisy = rgb + self._rng.standard_normal(rgb.shape, dtype=np.float32) * np.float32(self.noise_sd)
             rgb = np.clip(noisy, 0, 255).astype(np.uint8)
-        found = largest_blob(orange_mask(rgb))
+        found = largest_orange_blob(rgb)
         if found is None or window.touches_inner_edge(found.col0, found.row0, found.col1, found.row1):
             return None
         k = 1.0 / window.scale

@@ -3,7 +3,9 @@
 The world owns a headless pybullet client, the field and the robot. A tick runs several physics
 steps (the robot's side, then ``p.stepSimulation``); the stereo head looks at 10 Hz of simulated
 time, and :meth:`HumanoidWorld.observe` returns its latest report. Nothing from ground truth
-reaches the features: the pose and the success test are for evaluation only.
+reaches the features: the pose and the success test are for evaluation only. The world is also
+the Gymnasium environment ``humanoid/BallServo-v0`` (:mod:`humanoid.env`) when its settings are that
+environment's, so a demonstration in it can be written as a dataset of that environment.
 """
 
 from __future__ import annotations
@@ -14,13 +16,14 @@ import numpy as np
 from humanoid._pybullet import pybullet as p
 
 from hfa.features import Feature
-from hfa.world import GroundTruth, Truth, World
-from humanoid.field import START_POSES, Field, build_field, start_pose
+from hfa.world import EnvStep, Focus, GroundTruth, GymEnvironment, Motion, Shape, Truth, Views, World
+from humanoid.field import BALL_RADIUS_M, START_POSES, Field, build_field, start_pose
 from humanoid.robot import Robot
 from humanoid.vision import Sighting, StereoVision
+from humanoid.views import camera_captions, camera_frames, scene_shapes, visual_parts
 
 
-class HumanoidWorld(World, GroundTruth):
+class HumanoidWorld(World, GroundTruth, GymEnvironment, Views):
     """The KHR-3HV on the paper's field.
 
     Args:
@@ -95,6 +98,8 @@ class HumanoidWorld(World, GroundTruth):
             raise ValueError(f"tick_s must be a whole number of physics steps of {self.robot.physics_dt} s, got {self.tick_s}")
         self._steps_per_frame = max(1, round(1.0 / (self.vision_hz * self.robot.physics_dt)))
         self._n_steps = 0
+        self._ticked_motion: Motion | None = None
+        self._parts = None  # the bodies' visual shapes, read once per build of the simulation
         self.vision.reset(seed=int(vision_seed))
         self._look()
 
@@ -105,6 +110,7 @@ class HumanoidWorld(World, GroundTruth):
     def tick(self) -> None:
         """Advance one tick: physics steps with the robot's control, and vision at its rate."""
         client = self._client()
+        self._ticked_motion = self.robot.gait.motion
         for _ in range(self._steps_per_tick):
             self.robot.step()
             p.stepSimulation(physicsClientId=client)
@@ -114,7 +120,8 @@ class HumanoidWorld(World, GroundTruth):
 
     def _look(self) -> None:
         with self.field.ground_unrendered():
-            self.sighting: Sighting = self.vision.sense(self.client_id, self.robot.camera_poses())
+            self.sighting: Sighting = self.vision.sense(self.client_id, self.robot.camera_poses(),
+                                                        orange_sphere=(self.field.ball_position_m, BALL_RADIUS_M))
 
     def ball_distance_m(self) -> float:
         """Ground truth: horizontal distance from the robot's torso to the ball (evaluation only)."""
@@ -133,6 +140,51 @@ class HumanoidWorld(World, GroundTruth):
     def truth(self) -> Truth:
         """Reached, fallen, the distance to the ball and the torso's pose (judging only)."""
         return Truth(success=self.reached(), failure=self.fallen(), progress=self.ball_distance_m(), pose=self.robot.base_pose())
+
+    def env_spec(self) -> Any:
+        """``humanoid/BallServo-v0`` with this world's noise; ValueError if a setting is not that environment's."""
+        from humanoid import env
+
+        return env.env_spec(self)
+
+    @property
+    def observation_space(self) -> Any:
+        from humanoid import env
+
+        return env.observation_space(self)
+
+    def env_observation(self) -> dict[str, Any]:
+        from humanoid import env
+
+        return env.observation(self)
+
+    def last_step(self) -> EnvStep:
+        """The action of the gait's command during the last tick (the start state's idle stands: ``stop``), and its outcome."""
+        from humanoid import env
+
+        if self._ticked_motion is None:
+            return EnvStep(None, 0.0, False, False)
+        return EnvStep(env.action_of(self._ticked_motion), *env.outcome(self, env.TIME_LIMIT_S))
+
+    def frames(self) -> dict[str, np.ndarray]:
+        """The left and right camera images (160x120), the ball boxed on the camera that reported it."""
+        return camera_frames(self._client(), self.robot.camera_poses(), self.sighting)
+
+    def captions(self) -> dict[str, str]:
+        """Under each camera image: the ball boxed (and where) or no ball, from the same report as the box."""
+        return camera_captions(self.sighting)
+
+    def scene(self) -> tuple[Shape, ...]:
+        """Every box, sphere and cylinder of the field and the robot, posed as simulated."""
+        if self._parts is None:
+            f = self.field
+            self._parts = visual_parts(self._client(), {f.ground_id: "ground", f.pillar_id: "pillar", f.ball_id: "ball"})
+        return scene_shapes(self._client(), self._parts)
+
+    def focus(self) -> Focus:
+        """The robot's torso, looked at from 1.2 m behind."""
+        x, y, yaw = self.robot.base_pose()
+        return Focus(float(x), float(y), float(yaw), distance=1.2)
 
     def close(self) -> None:
         """Disconnect the physics client; safe to call twice."""

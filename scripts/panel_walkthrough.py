@@ -74,7 +74,7 @@ def _episode(page, start: int, *, testing: bool, limit_s: float, counts: dict) -
     demo, t0, disagree_since = ForwardLRDemonstrator(stop_turning_within_px=TURN_UNTIL_PX), time.monotonic(), None
     while time.monotonic() - t0 < limit_s:
         state, features, status = _read(page)
-        if "reached the ball in" in status or "fell after" in status:
+        if "success after" in status or "failure after" in status:
             break
         want = demo.choose(state if state in KEYS else "start", features)
         if want == state:
@@ -92,9 +92,9 @@ def _episode(page, start: int, *, testing: bool, limit_s: float, counts: dict) -
         else:
             counts["directives"] += 1
             _press(page, KEYS[want], want)
-    reached = re.search(r"reached the ball in ([\d.]+) s", status)
+    reached = re.search(r"success after ([\d.]+) s", status)
     return {"start": start, "testing": testing, "wall_s": round(time.monotonic() - t0, 1),
-            "reached_in_s": float(reached.group(1)) if reached else None, "fell": "fell after" in status}
+            "reached_in_s": float(reached.group(1)) if reached else None, "fell": "failure after" in status}
 
 
 def main(*, library: str, port: int, limit_s: float, world: str, trials: int) -> int:

@@ -1,8 +1,9 @@
 """Take the panel's pictures for the README and docs/panel.md, in a real headless Chromium.
 
 The humanoid on the ball field, paused with the ball in view and a state directed
-(``docs/img/panel.png``), and the Learned-tree tab after a short demonstration in the toy world
-(``docs/img/panel-tree.png``). The test suite never writes into the checkout; this command does,
+(``docs/img/panel.png``), the Learned-tree tab after a short demonstration in the toy world
+(``docs/img/panel-tree.png``), and MiniGrid DoorKey drawn from its views
+(``docs/img/panel-doorkey.png``). The test suite never writes into the checkout; this command does,
 on purpose:
 
     python scripts/screenshots.py [--out docs/img]
@@ -34,16 +35,22 @@ def _quiet(page) -> None:
         close.click()  # the browser's "software WebGL" notice is not part of the panel
 
 
-def _humanoid(browser, url: str, out: Path) -> None:
+def _paused_directing(browser, url: str, out: Path, *, ready, key: str, state: str, picture: str) -> None:
+    """Wait for ``ready`` on the page, pause, direct ``state`` (its ``key``) while paused, and take ``picture``."""
     page = _page(browser, url)
-    page.get_by_text(re.compile(r"left camera \(master\): ball boxed")).wait_for()
+    page.get_by_text(ready).first.wait_for()
     page.keyboard.press("P")
     page.get_by_text(re.compile(r"· paused")).wait_for()
-    page.keyboard.press("3")  # forwardL, directed while paused
-    page.get_by_text("latest states: start → forwardL").wait_for()
+    page.keyboard.press(key)
+    page.get_by_text(f"latest states: start → {state}").wait_for()
     _quiet(page)
     time.sleep(1.0)
-    page.screenshot(path=str(out / "panel.png"))
+    page.screenshot(path=str(out / picture))
+
+
+def _humanoid(browser, url: str, out: Path) -> None:
+    _paused_directing(browser, url, out, ready=re.compile(r"left camera \(master\): ball boxed"), key="3", state="forwardL",
+                      picture="panel.png")
 
 
 def _toy_tree(browser, url: str, out: Path) -> None:
@@ -58,9 +65,17 @@ def _toy_tree(browser, url: str, out: Path) -> None:
     page.get_by_text("latest states: start → left").wait_for()
     page.keyboard.press("P")
     page.get_by_role("tab", name="Learned tree").click()
-    page.get_by_text(re.compile(r"Tree of left")).wait_for()
+    page.get_by_text(re.compile(r"Tree of \w+")).first.wait_for()
     _quiet(page)
     page.screenshot(path=str(out / "panel-tree.png"))
+
+
+def _doorkey(browser, url: str, out: Path) -> None:
+    _paused_directing(browser, url, out, ready="↑ grid", key="3", state="forward", picture="panel-doorkey.png")
+
+
+SHOTS = (("humanoid", _humanoid, 8093, "panel.png"), ("toy", _toy_tree, 8094, "panel-tree.png"),
+         ("hfa/DoorKey-v0", _doorkey, 8095, "panel-doorkey.png"))
 
 
 def main(out: Path) -> int:
@@ -69,12 +84,13 @@ def main(out: Path) -> int:
     out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp, sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
-        for world, shoot, port in (("humanoid", _humanoid, 8093), ("toy", _toy_tree, 8094)):
-            proc, url, _ = start_panel(world=world, port=port, library=Path(tmp) / f"{world}.json",
-                                       journal=Path(tmp) / f"{world}.jsonl", log=Path(tmp) / f"{world}.log")
+        for world, shoot, port, picture in SHOTS:
+            stem = world.replace("/", "-")
+            proc, url, _ = start_panel(world=world, port=port, library=Path(tmp) / f"{stem}.json",
+                                       journal=Path(tmp) / f"{stem}.jsonl", log=Path(tmp) / f"{stem}.log")
             try:
                 shoot(browser, url, out)
-                print(f"wrote {out}/{'panel.png' if world == 'humanoid' else 'panel-tree.png'}", file=sys.stderr)
+                print(f"wrote {out}/{picture}", file=sys.stderr)
             finally:
                 stop_panel(proc)
         browser.close()

@@ -98,7 +98,7 @@ def seeds(work: Path) -> dict[str, Any]:
     for s in (first, second):
         s.close()
     doc = json.loads(library.read_text())
-    doc["automata"]["loop"] = {"parameters": ["p"], "states": {"w": {"behavior": {"atomic": "walk_forward"}, "bindings": {}}},
+    doc["automata"]["loop"] = {"parameters": ["p"], "world": None, "states": {"w": {"behavior": {"atomic": "walk_forward"}, "bindings": {}}},
                                "features": [{"name": "h", "kind": "toroidal", "period": math.tau},
                                             {"name": "d", "kind": "continuous", "parameters": ["to"], "bindings": {"to": "$p"}},
                                             {"name": "c", "kind": "categorical", "values": ["a", "b", 3]}],

@@ -19,7 +19,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from hfa.runner import run_trials
+from hfa.runner import on_cluster, run_trials
 from shaping.experiments.settings import ARCH_PARAMS, LCS_PARAMS
 from shaping.experiments.report import (cycles as _cycles, fmt, mean_curve, mean_sd as _mean_sd, plot_curves,
                                          save_results, windowed, write_table)
@@ -609,8 +609,9 @@ def _run(args: Any) -> int:
             print(f"hfa shaping run: {message}", file=sys.stderr)
             return 2
     out_dir = Path(args.out) / args.name
-    figures = EXPERIMENTS[args.name](**({} if args.runs is None else {"runs": args.runs}), seed=args.seed, scale=args.scale,
-                                     out_dir=out_dir, progress=not args.json, n_jobs=args.jobs)
+    with on_cluster(args.scheduler):
+        figures = EXPERIMENTS[args.name](**({} if args.runs is None else {"runs": args.runs}), seed=args.seed, scale=args.scale,
+                                         out_dir=out_dir, progress=not args.json, n_jobs=args.jobs)
     figures["files"]["json"] = save_results(out_dir, figures)
     if args.json:
         print(json.dumps(figures, default=float))
@@ -633,6 +634,7 @@ def add_run_parser(subparsers: Any) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the first run; run i uses seed + i")
     p.add_argument("--scale", type=float, default=1.0, help="multiply every cycle count (1: the documented defaults)")
     p.add_argument("--jobs", type=int, default=-1, help="worker processes (-1: one per core)")
+    p.add_argument("--scheduler", metavar="ADDR", help="run the trials on this Dask scheduler (tcp://host:8786) instead")
     p.add_argument("--out", default="shaping-results", help="directory the tables, plots and JSON go to")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_run)

@@ -18,7 +18,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from hfa.features import Feature, boolean, categorical
-from hfa.world import Motion, World
+from hfa.world import Focus, Motion, Shape, Views, World
 from shaping import autonomouse as am
 from shaping.autonomouse import AutonoMouse, MovingObject, Pose
 
@@ -95,14 +95,20 @@ class Move:
     command: int | None
 
 
-class AutonoMouseWorld(World):
+SCENE_M_PER_PX = 0.01
+"""The panel draws the arena at 1 px = 1 cm (a 6.4 m by 4.8 m floor)."""
+
+
+class AutonoMouseWorld(World, Views):
     """Common loop of the AutonoMouse worlds: subclasses place objects, move them and read sensors.
 
     ``_wheels`` turns a motor command into wheel steps (default: the Fig. 4.2 two-motor code).
+    ``OBSTACLES`` are the walls the world has (the arena's, and Find Hidden's hiding wall).
     """
 
     tick_s = CYCLE_S
     SENSORS: tuple[Sensor, ...] = ()
+    OBSTACLES: tuple[am.Segment, ...] = am.ARENA_WALLS
     motor_bits = am.MOTOR_BITS
     MOTIONS = am.MOTION_COMMANDS
 
@@ -157,6 +163,39 @@ class AutonoMouseWorld(World):
         ideal = self.geometry(self.body.moved())
         self.tick()
         return Move(before, self.geometry(), ideal, command)
+
+    def frames(self) -> dict[str, np.ndarray]:
+        """No camera: the panel shows the scene only."""
+        return {}
+
+    def scene(self) -> tuple[Shape, ...]:
+        """The arena from the trainer's geometry (for people only): floor, walls, the mouse, light, lair, food, predator."""
+        g, k = self.geometry(), SCENE_M_PER_PX
+        w, h = am.ARENA_WIDTH_PX * k, am.ARENA_HEIGHT_PX * k
+        shapes = [Shape("floor", "box", (w, h, 0.002), (w / 2, h / 2, 0.0), rgba=(0.85, 0.85, 0.8, 1.0))]
+        for (x0, y0), (x1, y1) in self.OBSTACLES:
+            length = math.hypot(x1 - x0, y1 - y0) * k
+            shapes.append(Shape("wall", "box", (length, 0.04, 0.2), ((x0 + x1) / 2 * k, (y0 + y1) / 2 * k, 0.1),
+                                yaw=math.atan2(y1 - y0, x1 - x0), rgba=(0.35, 0.35, 0.4, 1.0)))
+        a = g.agent
+        shapes += [Shape("mouse", "box", (0.24, 0.16, 0.1), (a.x_px * k, a.y_px * k, 0.05), yaw=a.heading_rad, rgba=(0.16, 0.35, 0.9, 1.0)),
+                   Shape("nose", "box", (0.05, 0.05, 0.05), ((a.x_px + 14 * math.cos(a.heading_rad)) * k,
+                                                            (a.y_px + 14 * math.sin(a.heading_rad)) * k, 0.12),
+                         yaw=a.heading_rad, rgba=(0.1, 0.1, 0.1, 1.0))]
+        if g.light is not None and g.light_visible:
+            shapes.append(Shape("light", "sphere", (0.08,), (g.light[0] * k, g.light[1] * k, 0.15), rgba=(1.0, 0.85, 0.1, 1.0)))
+        if g.lair is not None:
+            shapes.append(Shape("lair", "cylinder", (LAIR_RADIUS_PX * k, 0.01), (g.lair[0] * k, g.lair[1] * k, 0.005), rgba=(0.5, 0.3, 0.1, 1.0)))
+        if g.food is not None:
+            shapes.append(Shape("food", "sphere", (0.06,), (g.food[0] * k, g.food[1] * k, 0.06), rgba=(0.2, 0.75, 0.2, 1.0)))
+        if g.predator is not None:
+            shapes.append(Shape("predator", "box", (0.3, 0.3, 0.3), (g.predator[0] * k, g.predator[1] * k, 0.15), rgba=(0.85, 0.1, 0.1, 1.0)))
+        return tuple(shapes)
+
+    def focus(self) -> Focus:
+        """The mouse, from 2.5 m behind (the arena is 6.4 m wide as drawn)."""
+        a = self.body.pose
+        return Focus(a.x_px * SCENE_M_PER_PX, a.y_px * SCENE_M_PER_PX, a.heading_rad, distance=2.5)
 
     # subclass hooks
     def _place(self, options: dict[str, Any]) -> None:

@@ -18,7 +18,7 @@ import os
 import warnings
 from typing import Any, Callable, Mapping, Sequence
 
-from hfa.errors import brief
+from hfa.errors import FormatMigrated, brief
 from hfa.files import check_path, loads_strict, write_atomic
 from hfa.world import World
 from teleop import worlds
@@ -84,7 +84,7 @@ def load(path: str | os.PathLike) -> dict[str, Any]:
     if worlds.is_legacy(doc["world"]):
         spec = worlds.check_spec(doc["world"])
         warnings.warn(f"{path}: world {doc['world']!r} is the old form, read as {spec!r}; write \"world\": {json.dumps(spec)} in the file "
-                      "to name it by id", stacklevel=2)
+                      "to name it by id", FormatMigrated, stacklevel=2)
     return doc
 
 
@@ -144,13 +144,16 @@ def duration_s(demo: Mapping[str, Any]) -> float:
 
 
 def replay(demo: Mapping[str, Any], *, library: str | os.PathLike, save_name: str | None = None, world: World | None = None,
-           on_phase: Callable[[int, Session], None] | None = None) -> list[dict[str, Any]]:
+           on_phase: Callable[[int, Session], None] | None = None,
+           on_tick: Callable[[int, Session], None] | None = None) -> list[dict[str, Any]]:
     """Replay every phase in the simulator, saving to ``library`` where the demonstrator saved.
 
     Args:
         save_name: Name to give the last phase's automaton (default: the recorded name).
         world: The world to replay in (default: built from the demonstration's spec).
         on_phase: Called with each phase's index and session before its events are replayed.
+        on_tick: Called with the phase's index and the session after every tick (before the
+            directives of the next tick), for observers of the whole run (``hfa export``).
 
     Returns one summary per phase: name, number of examples, whether they equal the recorded ones.
     """
@@ -172,8 +175,9 @@ def replay(demo: Mapping[str, Any], *, library: str | os.PathLike, save_name: st
                 if on_phase is not None:
                     on_phase(i, session)
                 for event in events:
+                    _advance(session, event["tick"], None if on_tick is None else lambda: on_tick(i, session))
                     session.apply(event)
-                session.step(phase["end_tick"] - session.tick)
+                _advance(session, phase["end_tick"], None if on_tick is None else lambda: on_tick(i, session))
             except Error as exc:
                 raise DemoError(f"phases[{i}] ({phase['name']!r}): {exc}") from None
             examples = session.automaton.examples.to_list()
@@ -185,3 +189,13 @@ def replay(demo: Mapping[str, Any], *, library: str | os.PathLike, save_name: st
         if own:
             worlds.close(world)
     return out
+
+
+def _advance(session: Session, tick: int, on_tick: Callable[[], None] | None) -> None:
+    """Step the session to ``tick`` (an earlier one is left to :meth:`Session.apply` to refuse)."""
+    if on_tick is None:
+        session.step(max(0, tick - session.tick))
+        return
+    while session.tick < tick:
+        session.step(1)
+        on_tick()

@@ -10,22 +10,24 @@ from its journal meets the same demonstrator it had.
   :class:`hfa.demonstrators.ForwardLRDemonstrator`, with a human-like delay.
 * :class:`NoviceDemonstrator` is the expert with a settable delay and error rate: an error is a
   wrong button or a late one.
-* :class:`StopWhenBigDemonstrator` teaches the hierarchy's top level: approach until the ball is
-  big enough in the frame, then stop (or, given the servo protocol, the same task as one
-  monolithic automaton).
+* :class:`SimulatedNovice` is a person with a :class:`SkillProfile`: a reaction-time distribution,
+  late and wrong presses, overshooting turns and a protocol variant (the novices study).
+* The hierarchy's stop teacher is the world's own (its camera says how big the ball looks from
+  where to stop): ``hfa.registry.demonstrator(world_id, "stop_when_big")``, seen through a
+  reaction delay as ``ExpertDemonstrator(protocol=...)``.
 """
 
 from __future__ import annotations
 
 import math
+import dataclasses
+from dataclasses import dataclass
 from typing import Any, Mapping, Protocol
 
 import numpy as np
 
 from hfa.automaton import FLAGS, START
-from hfa.demonstrators import ForwardLRDemonstrator
-from humanoid.camera import FOCAL_PX
-from humanoid.field import BALL_RADIUS_M
+from hfa.demonstrators import CENTRE_PX, ForwardLRDemonstrator
 
 HUMAN_REACTION_S = 0.3
 """Simple visual reaction time of a person pressing a button."""
@@ -48,14 +50,14 @@ def _check_delay(reaction_s: float) -> None:
 
 
 class ExpertDemonstrator:
-    """The forwardL/forwardR protocol, seen through a reaction delay.
+    """A ``choose(current, features)`` protocol, by default the forwardL/forwardR one, seen through a reaction delay.
 
     Args:
         reaction_s: How old the features are that the decision is made from.
         protocol: The protocol (default: :class:`ForwardLRDemonstrator` with its defaults).
     """
 
-    def __init__(self, *, reaction_s: float = HUMAN_REACTION_S, protocol: ForwardLRDemonstrator | None = None) -> None:
+    def __init__(self, *, reaction_s: float = HUMAN_REACTION_S, protocol=None) -> None:
         _check_delay(reaction_s)
         self.reaction_s = reaction_s
         self.protocol = protocol if protocol is not None else ForwardLRDemonstrator()
@@ -100,55 +102,116 @@ class NoviceDemonstrator:
         if want is None:
             return None
         rng = np.random.default_rng([self.seed, session.episode, session.tick])
-        if rng.random() >= self.error_rate:
-            return want
-        if rng.random() >= self.wrong_share:
-            return None
-        others = [s for s in session.state_names if s not in (START, *FLAGS, want, session.state)]
-        return str(others[int(rng.integers(len(others)))]) if others else None
+        return _err(rng, session, want, error_rate=self.error_rate, wrong_share=self.wrong_share)
 
 
-def ball_size_at(distance_m: float) -> float:
-    """The ball's bounding-box area in native pixels seen from ``distance_m`` (pinhole camera)."""
-    side_px = 2 * FOCAL_PX * BALL_RADIUS_M / distance_m
-    return side_px * side_px
+def _err(rng: np.random.Generator, session, want: str, *, error_rate: float, wrong_share: float) -> str | None:
+    """A due press of ``want`` as a person makes it: with probability ``error_rate`` it goes wrong,
+    and of those errors the share ``wrong_share`` hits another state's button; the rest come late
+    (None: tried again next tick)."""
+    if rng.random() >= error_rate:
+        return want
+    if rng.random() >= wrong_share:
+        return None
+    others = [s for s in session.state_names if s not in (START, *FLAGS, want, session.state)]
+    return str(others[int(rng.integers(len(others)))]) if others else None
 
 
-class StopWhenBigDemonstrator:
-    """Direct ``approach`` until the ball's bounding box reaches ``stop_size_px``, then ``stop``.
+@dataclass(frozen=True)
+class SkillProfile:
+    """How one simulated person teaches ball servoing (the novices study's demonstrators).
 
-    Args:
-        stop_size_px: Ball size (bounding-box area, native pixels) at which to stop.
-        approach, stop: The two states' names.
-        servo: Teach a monolithic automaton instead: while not stopping, direct what this
-            forwardL/forwardR protocol chooses (the paper's hierarchy study, variant a).
-        hysteresis: Once stopped, go on approaching only if the size falls below this share of the threshold.
-        reaction_s: Reaction delay.
+    Attributes:
+        name: What the study calls this person.
+        reaction_median_s, reaction_sigma: Reaction time, log-normal: each tick's decision is made
+            from features ``exp(N(log median, sigma))`` seconds old (0: always the median).
+        late_rate: Probability that a due press comes late (skipped this tick, tried again next).
+        wrong_rate: Probability that a due press hits another state's button.
+        overshoot_px: A turn goes on until the ball is this far past the centre on the other
+            side (0: stops as the protocol says, within ``stop_turning_within_px``).
+        turn_beyond_px, stop_turning_within_px: The person's protocol
+            (:class:`hfa.demonstrators.ForwardLRDemonstrator`): also turn when the visible ball
+            is this far off centre; turn until it is this close.
     """
 
-    def __init__(self, *, stop_size_px: float, approach: str = "approach", stop: str = "stop",
-                 servo: ForwardLRDemonstrator | None = None, hysteresis: float = 0.85, reaction_s: float = HUMAN_REACTION_S) -> None:
-        _check_delay(reaction_s)
-        if isinstance(stop_size_px, bool) or not isinstance(stop_size_px, (int, float)) or not 0 < stop_size_px < math.inf:
-            raise ValueError(f"stop_size_px must be a positive number, got {stop_size_px!r}")
-        self.stop_size_px = stop_size_px
-        self.approach = approach
-        self.stop = stop
-        self.servo = servo
-        self.hysteresis = hysteresis
-        self.reaction_s = reaction_s
+    name: str
+    reaction_median_s: float = HUMAN_REACTION_S
+    reaction_sigma: float = 0.0
+    late_rate: float = 0.0
+    wrong_rate: float = 0.0
+    overshoot_px: float = 0.0
+    turn_beyond_px: float = math.inf
+    stop_turning_within_px: float = 60.0
+
+    def __post_init__(self) -> None:
+        _check_delay(self.reaction_median_s)
+        for name in ("late_rate", "wrong_rate"):
+            p = getattr(self, name)
+            if isinstance(p, bool) or not isinstance(p, (int, float)) or not 0 <= p <= 1:
+                raise ValueError(f"profile {self.name!r}: {name} must be a probability in [0, 1], got {p!r}")
+        if self.late_rate + self.wrong_rate > 1:
+            raise ValueError(f"profile {self.name!r}: late_rate + wrong_rate must be at most 1")
+        for name in ("reaction_sigma", "overshoot_px", "stop_turning_within_px"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 <= v < math.inf:
+                raise ValueError(f"profile {self.name!r}: {name} must be a finite non-negative number, got {v!r}")
+        if not self.turn_beyond_px > 0:
+            raise ValueError(f"profile {self.name!r}: turn_beyond_px must be positive, got {self.turn_beyond_px!r}")
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (``turn_beyond_px`` None for never)."""
+        out = dataclasses.asdict(self)
+        out["turn_beyond_px"] = None if self.turn_beyond_px == math.inf else self.turn_beyond_px
+        return out
+
+
+class SimulatedNovice:
+    """A person with a :class:`SkillProfile`: a drawn reaction time, late and wrong presses, and
+    turns that overshoot. Its randomness is drawn from its seed, the episode and the tick, so a
+    resumed session meets the same person.
+
+    Args:
+        profile: The person's skills.
+        seed: Seed of the reaction times and mistakes.
+    """
+
+    def __init__(self, profile: SkillProfile, *, seed: int = 0) -> None:
+        if not isinstance(profile, SkillProfile):
+            raise TypeError(f"profile must be a SkillProfile, got {type(profile).__name__}")
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+        self.profile = profile
+        self.seed = seed
+        self.protocol = ForwardLRDemonstrator(turn_beyond_px=profile.turn_beyond_px,
+                                              stop_turning_within_px=profile.stop_turning_within_px)
+
+    @property
+    def reaction_s(self) -> float:
+        """The median reaction time (what a recipe's second-phase teacher is given)."""
+        return self.profile.reaction_median_s
 
     def choose(self, current: str, features: Mapping[str, Any]) -> str:
-        """The state the robot should be in."""
-        size = features["ball_size"] if features["ball_visible"] else 0.0
-        threshold = self.stop_size_px * (self.hysteresis if current == self.stop else 1.0)
-        if size >= threshold:
-            return self.stop
-        return self.approach if self.servo is None else self.servo.choose(current, features)
+        """The state this person wants, from what they saw (the protocol, with overshooting turns)."""
+        overshoot = self.profile.overshoot_px
+        if overshoot > 0 and current in ("left", "right") and features["ball_visible"]:
+            offset = features["ball_x"] - CENTRE_PX
+            past = offset if current == "left" else -offset  # turning left moves the ball right in the frame
+            return current if past < overshoot else "forward" + ("L" if offset < 0 else "R")
+        return self.protocol.choose(current, features)
+
+    def reaction_time(self, rng: np.random.Generator) -> float:
+        """One drawn reaction time (seconds, at most 5)."""
+        prof = self.profile
+        return min(prof.reaction_median_s * (math.exp(prof.reaction_sigma * float(rng.standard_normal())) if prof.reaction_sigma else 1.0), 5.0)
 
     def act(self, session) -> str | None:
-        want = self.choose(session.state, _seen(session, self.reaction_s))
-        return None if want == session.state else want
+        rng = np.random.default_rng([self.seed, session.episode, session.tick])
+        prof = self.profile
+        want = self.choose(session.state, _seen(session, self.reaction_time(rng)))
+        if want == session.state:
+            return None
+        errors = prof.late_rate + prof.wrong_rate
+        return _err(rng, session, want, error_rate=errors, wrong_share=prof.wrong_rate / errors if errors else 0.0)
 
 
 class VectorDemonstrator:

@@ -21,3 +21,7 @@ class DemoError(Error, ValueError):
 
 class ReplayDiverged(Error, RuntimeError):
     """Replaying recorded directives produced other examples than were recorded (the world is not reproducible)."""
+
+
+class ExportError(Error, ValueError):
+    """A demonstration cannot be exported as asked; names the file, the field or the path, and the value."""

@@ -35,8 +35,11 @@ _FIELDS = {
 }
 _OPTIONAL = {"direct": {"examples"}, "undo": {"removed"}, "reset": {"bindings"}}
 BEGIN_FIELDS = ("name", "states", "features", "learner", "examples", "uses", "seed", "start", "world")
-OPTIONAL_BEGIN_FIELDS = ("parameters", "bindings")
-"""A parameterised automaton's own parameters, and what they are bound to in the first episode."""
+OPTIONAL_BEGIN_FIELDS = ("parameters", "bindings", "reaction_s")
+"""A parameterised automaton's own parameters, what they are bound to in the first episode, and
+the reaction time the session compensates."""
+MAX_REACTION_S = 5.0
+"""The longest reaction time a session compensates."""
 MAX_EVENTS = 1_000_000
 MAX_TICKS = 100_000
 """The most ticks a session may run (2 h 47 min at the default tick of 0.1 s). Records and
@@ -169,6 +172,9 @@ def check_begin(begin: Any, where: str) -> dict[str, Any]:
     if not isinstance(params, list) or not all(isinstance(p, str) and p for p in params):
         raise ValueError(f"{where}.parameters: must be a list of parameter names, got {brief(params)}")
     _bindings(begin.get("bindings", {}), f"{where}.bindings")
+    reaction = begin.get("reaction_s", 0.0)
+    if isinstance(reaction, bool) or not isinstance(reaction, (int, float)) or not 0 <= reaction <= MAX_REACTION_S:
+        raise ValueError(f"{where}.reaction_s: must be a number of seconds in [0, {MAX_REACTION_S:g}], got {brief(reaction)}")
     learner = begin["learner"]
     if not isinstance(learner, Mapping) or set(learner) - set(TransitionLearner().get_params()):
         raise ValueError(f"{where}.learner: must be an object with keys among {sorted(TransitionLearner().get_params())}, got {brief(learner)}")

@@ -1,7 +1,10 @@
 """``hfa panel``: teach the robot in a browser, the paper's WiiMote as a viser web panel.
 
-Starts the simulated humanoid on the ball field (or the toy world) and serves the panel, on
-loopback unless told otherwise. Everything it does goes through :class:`teleop.session.Session`,
+Starts a registered world (``--world ID``: the humanoid on the ball field by default, the toy,
+DoorKey, an AutonoMouse world, any world of ``hfa worlds``) and serves the panel, on loopback
+unless told otherwise. The panel knows no simulator: its 3D scene, images and ground-truth
+readouts come from the world's optional interfaces (:class:`hfa.world.Views`,
+:class:`hfa.world.GroundTruth`). Everything it does goes through :class:`teleop.session.Session`,
 so what works in a script works in the browser. viser callbacks only enqueue commands
 (:mod:`teleop.panel_gui`); :meth:`Panel.run`, on the main thread, is the control loop that owns
 the robot: it drains the queue, ticks the session at the chosen speed and refreshes the views.
@@ -25,12 +28,13 @@ from pathlib import Path
 from teleop.panel_commands import Commands
 from teleop.panel_diagram import diagram_svg, tree_markdown
 from teleop.panel_gate import LOOPBACK, Guard, guarded_server
-from teleop.panel_gui import Controls
-from teleop.panel_library import LibraryOps
-from teleop.panel_scene import FollowCamera, make_scene
-from teleop.panel_views import CameraViews, FeaturePlots, has_cameras
+from teleop.panel_gui import Controls, first_automaton, start_labels
+from teleop.panel_library import LibraryOps, feature_choices
+from hfa.world import GroundTruth
+from teleop.panel_scene import FollowCamera, SceneView
+from teleop.panel_views import FeaturePlots, frame_views
 from teleop.session import choices
-from teleop.worlds import make_world, outcome
+from teleop.worlds import KIND_IDS, check_spec, make_world
 
 FRAME_S = 0.1
 """Wall seconds between two refreshes of the views."""
@@ -48,13 +52,14 @@ class Panel:
         self.queue: queue.SimpleQueue = queue.SimpleQueue()
         self.trail: deque[str] = deque(maxlen=TRAIL)
         self.beat = time.monotonic()
-        offer = choices(world)
-        self.controls = Controls(server, self.enqueue, behaviours=offer["atomic"], features=[f["name"] for f in offer["features"]])
-        self.scene, self.follow = make_scene(server, world), FollowCamera()
+        offer, world_spec = choices(world), check_spec(world_spec)
+        self.controls = Controls(server, self.enqueue, behaviours=offer["atomic"], features=list(feature_choices(world)),
+                                 starts=start_labels(world), first=first_automaton(world, world_spec))
+        self.scene, self.follow = SceneView(server, world), FollowCamera()
         with self.controls.live:
-            self.plots = FeaturePlots(server.gui, world.features, tick_s=world.tick_s)
+            self.plots = FeaturePlots(server.gui, [f for f in world.features if not f.parameters], tick_s=world.tick_s)
         with self.controls.cameras:
-            self.cameras = CameraViews(server, world) if has_cameras(world) else None
+            self.cameras = frame_views(server, world)
         self.controls.cameras.visible = self.cameras is not None
         self._shown: dict[str, str] = {}
         library_ops = LibraryOps(library, self.controls, world)
@@ -79,24 +84,32 @@ class Panel:
                 cmd.do(*self.queue.get())
                 self._guarded(self._follow_world)
                 self._track()
-            if cmd.session is not None and not cmd.paused and now >= due:
+            if cmd.session is not None and (cmd.one_step or not cmd.paused and now >= due):
+                cmd.one_step = False
                 self._guarded(self._tick)
                 due = max(due + self.world.tick_s / cmd.speed, now)
             if now - shown >= FRAME_S:
-                self._guarded(self._show)
+                self._guarded(self._show, pause=False)
                 shown = now
             stop.wait(max(0.0, min(due, shown + FRAME_S) - time.monotonic()))
 
-    def _guarded(self, step) -> None:
-        """Run one part of the loop; a failure pauses the clock and is shown in the page, the loop goes on."""
+    def _guarded(self, step, *, pause: bool = True) -> None:
+        """Run one part of the loop; a failure is shown in the page and the loop goes on.
+
+        A failure in a tick or a command's aftermath pauses the clock (the episode may be
+        inconsistent); one in refreshing the views does not: a picture that failed to send once
+        (viser 1.1 can raise from a call made off its event loop) must not end an episode.
+        """
         try:
             step()
         except Exception as exc:
-            said = f"**paused by an error in the control loop:** {type(exc).__name__}: {exc}"
+            what = "paused by an error in the control loop" if pause else "a view failed to refresh (the clock runs on)"
+            said = f"**{what}:** {type(exc).__name__}: {exc}"
             if self.controls.sim_note.content != said:  # once per error, not ten times a second
                 traceback.print_exc()
                 self.controls.sim_note.content = said
-            self.commands.paused = True
+            if pause:
+                self.commands.paused = True
 
     def _tick(self) -> None:
         cmd = self.commands
@@ -106,6 +119,7 @@ class Panel:
         self._track()
         self.plots.add(self.world.time_s, self.world.observe())
         cmd.check_end()
+        cmd.check_finished()
 
     def _follow_world(self) -> None:
         """After a command reset or rebuilt the world: redraw it, start the trail afresh."""
@@ -126,11 +140,12 @@ class Panel:
             handle.content, self._shown[key] = content, content
 
     def _show(self) -> None:
-        self._guarded(self._show_session)  # first: the status and the diagram show even if a view below fails
+        self._guarded(self._show_session, pause=False)  # first: the status and the diagram show even if a view below fails
         c = self.controls
         self.scene.update()
-        if c.follow.value:
-            self.follow.update(self.server.get_clients(), self.scene.robot_pose())
+        focus = self.scene.focus()
+        if c.follow.value and focus is not None:
+            self.follow.update(self.server.get_clients(), focus)
         else:
             self.follow.reset()
         if self.cameras is not None:
@@ -155,7 +170,10 @@ class Panel:
 
     def _truth(self) -> str:
         """Ground truth for the person watching (the automaton never sees it)."""
-        return f"ball {outcome(self.world)['final_distance_m']:.2f} m away (ground truth)"
+        if not isinstance(self.world, GroundTruth):
+            return "(this world gives no ground truth)"
+        progress = self.world.truth().progress
+        return "" if progress is None else f"{progress:.2f} from the goal (ground truth)"
 
 
 def clock_line(session, tick_s: float, *, dropped: int = 0, budget_s: float = BUDGET_S) -> str:
@@ -180,7 +198,11 @@ def main(*, host: str = "127.0.0.1", port: int = 8080, library: str = "hfa-libra
     """Serve the panel until interrupted (Ctrl-C or SIGTERM); print the address to open, token included."""
     library_path = Path(library).absolute()
     journal_path = Path(journal) if journal else library_path.with_name(library_path.stem + ".journal.jsonl")
-    spec = {"kind": world, "params": {}}
+    try:
+        spec = check_spec({"id": KIND_IDS.get(world, world), "params": {}}, "--world")
+    except ValueError as exc:  # an unknown id: the message lists the known ones
+        print(f"hfa panel: {exc}", file=sys.stderr)
+        return 2
     sim = make_world(spec)
     panel: Panel | None = None
     guard = Guard(host=host, alive=lambda: panel.alive() if panel is not None else {"loop_age_s": 0.0})
@@ -213,7 +235,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--port", type=int, default=8080)
     p.add_argument("--library", default="hfa-library.json", help="the behaviour library file")
     p.add_argument("--journal", help="the session journal (default: LIBRARY's name + .journal.jsonl)")
-    p.add_argument("--world", choices=["humanoid", "toy"], default="humanoid", help="the simulated world")
+    p.add_argument("--world", default="humanoid", metavar="ID",
+                   help="a registered world id (hfa worlds lists them), or humanoid or toy; default humanoid")
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode")
     p.add_argument("--load", metavar="NAME", help="reopen the library's automaton NAME for more training at start")
     p.add_argument("--watch", metavar="DEMO", help="play a recorded demonstration (demos/*.json) in the page at start")

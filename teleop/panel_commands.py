@@ -6,9 +6,10 @@ was used, instead of an exception in the loop. Values from the page are checked 
 the page let through. A new session is journaled from its first record; the journal of the
 previous one is kept beside it (``journal.1.jsonl``, ...), never overwritten.
 
-An episode ends, as an ``hfa eval`` trial does, when the robot reaches the ball or falls
-(:func:`teleop.worlds.ended`, the world's ground truth): the clock pauses and the page keeps "reached in N s" until
-the next reset.
+An episode ends, as an ``hfa eval`` trial does, when the world's ground truth says it succeeded
+or failed (:func:`teleop.worlds.ended`: the ball reached, the robot fallen, the goal entered): the
+clock pauses and the page keeps "success after N s" until the next reset. A world without ground
+truth runs on until reset.
 """
 
 from __future__ import annotations
@@ -22,24 +23,24 @@ from hfa.automaton import FLAGS
 from hfa.behaviors.atomic import ATOMIC
 from hfa.errors import Error
 from hfa.library import Library
+from hfa.world import GroundTruth
 from teleop import demonstration, evaluation, worlds
 from teleop.errors import SessionError
 from teleop.journal import Journal, resume
-from teleop.panel_gui import DEFAULT_FEATURES, DEFAULT_STATES
-from teleop.panel_library import AUTOMATON, LibraryOps, add_state, parse_states
+from teleop.panel_gui import RANDOM_START, first_automaton, start_labels
+from teleop.panel_library import AUTOMATON, LibraryOps, add_state, check_targets, feature_choices, parse_states
 from teleop.events import BEGIN_FIELDS
 from teleop.session import Session
 
 SPEEDS = (0.25, 4.0)
 """Slowest and fastest speed the loop runs at (simulated seconds per wall second)."""
-STARTS = ("1", "2", "3")
 NOTES = {"direct": "drive_note", "test": "drive_note", "train": "drive_note", "toggle": "drive_note", "undo": "drive_note",
          "wrong": "drive_note", "forget": "drive_note", "resume": "drive_note", "fresh": "drive_note",
-         "reset": "sim_note", "pause": "sim_note", "speed": "sim_note", "save": "save_note",
+         "reset": "sim_note", "pause": "sim_note", "step": "sim_note", "speed": "sim_note", "save": "save_note",
          "load": "library_note", "delete": "library_note", "download": "library_note", "upload": "library_note",
          "create": "form_note", "add_state": "form_note", "describe": "form_note", "watch": "library_note"}
 """Which note, beside which controls, answers each command."""
-DIRECTIVES = ("direct", "test", "train", "toggle", "undo", "wrong", "forget", "reset", "save")
+DIRECTIVES = ("direct", "test", "train", "toggle", "undo", "wrong", "forget", "reset", "save", "step")
 """What a person may not do to a demonstration being played."""
 
 
@@ -53,16 +54,20 @@ class Commands:
     Attributes:
         session: The session being taught (None until one is started or resumed).
         paused, speed: Whether the clock runs, and how fast (simulated seconds per wall second).
-        start: The start pose R resets to (the last one chosen).
+        one_step: One tick is due although the clock is paused (the S key).
+        start: The start R resets to (the last one chosen; the world's first named start at first,
+            None for a world that draws its start from the seed).
         ended: How the episode ended (the outcome, "reached in N s" ...), or None while it runs.
         world_changed: Set when a command reset or rebuilt the world; the loop clears it.
     """
 
     def __init__(self, controls, library: LibraryOps, world, world_spec: dict, *, journal: Path, seed: int) -> None:
-        self.controls, self.library, self.world, self.world_spec = controls, library, world, world_spec
+        self.controls, self.library, self.world, self.world_spec = controls, library, world, worlds.check_spec(world_spec)
         self.journal_path, self.seed = journal, seed
         self.session: Session | None = None
-        self.paused, self.speed, self.start, self.world_changed = False, 1.0, 1, False
+        self.starts = start_labels(world)
+        self.paused, self.speed, self.start, self.world_changed = False, 1.0, _start(self.starts[0]), False
+        self.one_step = False  # set by "step": the loop runs one tick although paused
         self.blamed: list = []
         self.dropped: list = []  # dropped on "Drop", forgotten by the session at the next command unless U brings them back
         self.ended: str | None = None
@@ -115,17 +120,33 @@ class Commands:
         return Session(self.world, library=self.library.path, seed=self.seed, start=self.start, world_spec=self.world_spec, **kwargs)
 
     def _op_create(self, *, name: str, states: str, features: list[str], learner: dict | None = None, confirmed: bool = True) -> str:
-        parsed, settings = parse_states(states), _learner(learner or {})
+        parsed, settings, offered = parse_states(states), _learner(learner or {}), feature_choices(self.world)
+        for state, ref in parsed.items():
+            check_targets(ref.get("bindings", {}), self.world, f"state {state!r}")
+        unknown = [f for f in features if f not in offered]
+        if unknown:
+            raise SessionError(f"features {unknown}: not features of this world; it has {list(offered)}")
         if self.session is not None and not confirmed:
             self.controls.confirm.visible = True
             return (f"This closes **{self.session.name}** ({_plural(len(self.session.automaton.examples), 'example')}; its journal is "
                     "kept). Save it first to keep it in the library. Press **Yes** to go on.")
-        self._start(self._new_session(name=name.strip(), states=parsed, features=features, learner=settings))
+        self._start(self._new_session(name=name.strip(), states=parsed, features=[offered[f] for f in features], learner=settings))
         return f"created **{self.session.name}**: {', '.join(parsed)}"
 
-    def _op_add_state(self, *, text: str, name: str, behaviour: str) -> str:
-        self.controls.states.value, added = add_state(text, name, behaviour)
-        return f"added state **{added}** ({behaviour}); press Create when the states are complete"
+    def _op_add_state(self, *, text: str, name: str, behaviour: str, bindings: str = "") -> str:
+        new_text, added = add_state(text, name, behaviour, bindings)
+        bound = parse_states(new_text)[added].get("bindings", {})
+        params = Library(self.library.path).entry(behaviour[len(AUTOMATON):])["parameters"] if behaviour.startswith(AUTOMATON) else []
+        unbound, extra = [q for q in params if q not in bound], [q for q in bound if q not in params]
+        if extra:
+            raise SessionError(f"state {added!r}: {behaviour} has no parameter {extra[0]!r}; its parameters: {params}")
+        if unbound:
+            raise SessionError(f"state {added!r}: bind {', '.join(unbound)} of {behaviour} to one of the world's targets "
+                               f"{list(self.world.targets)} (Bindings: {unbound[0]}={self.world.targets[0] if self.world.targets else 'TARGET'})")
+        check_targets(bound, self.world, f"state {added!r}")
+        self.controls.states.value = new_text
+        how = f"{behaviour}, " + ", ".join(f"{k}={v}" for k, v in bound.items()) if bound else behaviour
+        return f"added state **{added}** ({how}); press Create when the states are complete"
 
     def _op_describe(self, *, behaviour: str) -> str:
         """What a behaviour offered by the form is: an atomic behaviour's purpose, or a library automaton's states."""
@@ -136,7 +157,11 @@ class Commands:
             states = ", ".join(f"{s} ({'automaton ' + r['automaton'] if 'automaton' in r else r.get('atomic', '?')})"
                                for s, r in refs.items())
             feats = ", ".join(f["name"] for f in entry.get("features", []))
-            text = f"**{name}** (library automaton): states {states}; features {feats}; {_plural(len(entry.get('examples', [])), 'example')}"
+            params = entry.get("parameters", [])
+            bind = (f"; parameters {', '.join(params)}: bind each to one of the world's targets ({', '.join(self.world.targets)}) "
+                    f"in Bindings, e.g. {params[0]}={self.world.targets[0] if self.world.targets else 'TARGET'}") if params else ""
+            text = (f"**{name}** (library automaton): states {states}; features {feats}; "
+                    f"{_plural(len(entry.get('examples', [])), 'example')}{bind}")
         else:
             doc = (ATOMIC[behaviour].__doc__ or "").strip().splitlines()
             text = f"**{behaviour}**: {doc[0] if doc else 'an atomic behaviour'}"
@@ -158,7 +183,7 @@ class Commands:
     def _op_watch(self, *, path: str) -> str:
         """Play a recorded demonstration in this world at the panel's speed; the library is not written."""
         demo = demonstration.load(path)
-        if demo["world"] != self.world_spec:
+        if worlds.check_spec(demo["world"]) != self.world_spec:
             raise SessionError(f"{path}: recorded in the world {demo['world']}; this panel runs {self.world_spec}")
         self.watching = [path, list(demo["phases"]), []]
         self._next_phase()
@@ -194,7 +219,7 @@ class Commands:
         return True
 
     def _op_fresh(self) -> None:
-        self._op_create(name="ball_servo", states=DEFAULT_STATES, features=list(DEFAULT_FEATURES))
+        self._op_create(**first_automaton(self.world, self.world_spec))
 
     # -- directives ----------------------------------------------------------------------------
     def _session(self) -> Session:
@@ -265,14 +290,22 @@ class Commands:
     def _op_reset(self, *, start: Any = None) -> None:
         session = self._session()
         if start is not None:
-            if str(start) not in STARTS:
-                raise SessionError(f"start pose must be one of {', '.join(STARTS)}, got {start!r}")
-            self.start = int(start)
+            if str(start) not in self.starts:
+                raise SessionError(f"start must be one of {', '.join(self.starts)}, got {start!r}")
+            self.start = _start(str(start))
         session.reset(seed=self.seed + session.episode + 1, start=self.start)
         self.ended, self.paused, self.world_changed = None, False, True
 
     def _op_pause(self) -> None:
         self.paused = not self.paused
+
+    def _op_step(self) -> str:
+        """One tick while paused: an action of a grid world (a pickup, a toggle) is one step, shorter than a key press."""
+        if not self.paused:
+            raise SessionError("one step is for a paused clock: pause (P) first")
+        self._session()
+        self.one_step = True
+        return "one step"
 
     def _op_speed(self, *, factor: Any) -> str:
         low, high = SPEEDS
@@ -291,15 +324,33 @@ class Commands:
         return ""
 
     def check_end(self) -> None:
-        """After a tick: once the robot has reached the ball or fallen, pause and say so, as an eval trial ends."""
-        if self.ended is None and self.session is not None and self.watching is None and worlds.ended(self.world):
+        """After a tick: once the world's ground truth says the run succeeded or failed, pause and say so, as an eval trial ends."""
+        if (self.ended is None and self.session is not None and self.watching is None and isinstance(self.world, GroundTruth)
+                and worlds.ended(self.world)):
             truth = worlds.outcome(self.world)
             t = self.world.time_s
             if evaluation.reach_success(truth):
-                self.ended = f"**reached the ball in {t:.1f} s**: an `hfa eval` success. Paused; reset (R) for the next episode."
+                self.ended = f"**success after {t:.1f} s**: an `hfa eval` success. Paused; reset (R) for the next episode."
             else:
-                self.ended = f"**fell after {t:.1f} s**: an `hfa eval` failure. Paused; reset (R) for the next episode."
+                self.ended = f"**failure after {t:.1f} s**: an `hfa eval` failure. Paused; reset (R) for the next episode."
             self.paused = True
+
+    def check_finished(self) -> None:
+        """After a tick in training: when the active state's automaton has just finished, pause for the teacher.
+
+        A sub-automaton raises ``done`` (or ``failed``) for one tick and starts again; that tick is
+        when the next state is to be taught (with ``done`` true in its examples), and no one presses
+        a key within one tick, so the clock stops there until the teacher directs and resumes.
+        """
+        session = self.session
+        if session is None or self.watching is not None or session.mode != "training":
+            return
+        vector = session.automaton.observe(self.world)
+        flag = "done" if vector.get("done") else "failed" if vector.get("failed") else None
+        if flag is not None:
+            self.paused = True
+            self.controls.drive_note.content = (f"**{session.state} finished ({flag})**: paused. Press the state that comes next "
+                                                f"(taught with {flag} = True), then resume (P).")
 
     # -- library -------------------------------------------------------------------------------
     def _op_save(self, *, name: str | None = None) -> str:
@@ -321,6 +372,11 @@ class Commands:
 
     def _op_upload(self, *, filename: str, content: bytes) -> None:
         self.library.upload(filename, content)
+
+
+def _start(label: str):
+    """A start button's label as the world's reset takes it: a number, a name, or None (random)."""
+    return None if label == RANDOM_START else int(label) if label.isdigit() else label
 
 
 def _learner(form: dict) -> dict:

@@ -12,7 +12,8 @@ Keyboard: viser 1.1 has no per-button key bindings, but its command palette (Ctr
 commands with a hotkey; the panel's page script (:mod:`teleop.panel_gate`) keeps them live
 whatever has the focus, except a text field. State ``i`` of the automaton is key ``i`` (1..9),
 ``start`` is 0, ``done`` D and ``failed`` F; T switches train/test, U undoes, W is "that was
-wrong", P pauses or resumes, R resets to the last start pose chosen.
+wrong", P pauses or resumes, S runs one tick while paused (a grid world's one step), R resets
+to the last start chosen.
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ DEFAULT_STATES = "left=turn_left, right=turn_right, forwardL=walk_forward, forwa
 """The paper's ball-servo automaton, offered as the first automaton to train."""
 DEFAULT_FEATURES = ("ball_x", "ball_visible")
 """Its features: where the ball is across the image, and whether it is seen."""
+RANDOM_START = "random"
+"""The start button of a world without named starts: the world draws its start from the seed."""
 FLAG_KEYS = {"start": "0", "done": "D", "failed": "F"}
 MODES = {"training": "Train", "testing": "Test"}
 ON, OFF = "green", "gray"
@@ -32,10 +35,30 @@ LEARNER_HELP = ("**Learner.** *Stateless*: one classifier for every state (a pol
                 "from the leaf's probabilities.")
 
 
+def first_automaton(world, spec: dict) -> dict[str, Any]:
+    """What the panel offers to train first (name, states, features).
+
+    The paper's ball servo where the world has its behaviours and features; else one state per
+    atomic behaviour of the world's body, over its plain features, named after the world's id.
+    """
+    plain = [f.name for f in world.features if not f.parameters]
+    parts = dict(p.partition("=")[::2] for p in DEFAULT_STATES.split(", "))
+    if set(DEFAULT_FEATURES) <= set(plain) and set(parts.values()) <= set(world.behaviors):
+        return {"name": "ball_servo", "states": DEFAULT_STATES, "features": list(DEFAULT_FEATURES)}
+    name = spec["id"].partition("/")[2].rsplit("-v", 1)[0].lower()
+    return {"name": name, "states": ", ".join(f"{b}={b}" for b in world.behaviors if b != "idle"), "features": plain}
+
+
+def start_labels(world) -> list[str]:
+    """The start buttons: the world's named starts, or one that lets the world draw its start."""
+    return list(world.starts) or [RANDOM_START]
+
+
 class Controls:
     """Every control of the panel; ``enqueue(op, **arguments)`` is all a callback does."""
 
-    def __init__(self, server, enqueue: Callable[..., None], *, behaviours: list[str], features: list[str]) -> None:
+    def __init__(self, server, enqueue: Callable[..., None], *, behaviours: list[str], features: list[str], starts: list[str],
+                 first: dict[str, Any]) -> None:
         self.server, self.gui, self.enqueue = server, server.gui, enqueue
         self._state_buttons: list[Any] = []
         gui = self.gui
@@ -50,15 +73,15 @@ class Controls:
         self.status = gui.add_markdown("Starting…")
         self.diagram = gui.add_html("")
         with gui.add_folder("Simulation"):
-            self._simulation()
+            self._simulation(starts)
         side = gui.add_panel()  # a second column, so the controls above need no scrolling
         with side.add_tab("Live"):
             self.live = gui.add_folder("Features (last 10 s)")
-            self.cameras = gui.add_folder("Cameras")
+            self.cameras = gui.add_folder("Images")
         with side.add_tab("Library"):
             self._library()
         with side.add_tab("New automaton"):
-            self._new_automaton(behaviours, features)
+            self._new_automaton(behaviours, features, first)
         with side.add_tab("Learned tree"):
             self.tree_md = gui.add_markdown("")
         side.dock_left()
@@ -85,12 +108,13 @@ class Controls:
             if button.label != label:
                 button.label, button.color = label, color
 
-    def _simulation(self) -> None:
+    def _simulation(self, starts: list[str]) -> None:
         gui = self.gui
-        self.start = gui.add_button_group("Reset to start pose", ["1", "2", "3"])
+        self.start = gui.add_button_group("Reset to start", starts)
         self.start.on_click(lambda e: self.enqueue("reset", start=e.target.value))
-        gui.add_command("Reset to the last start pose", hotkey="R").on_trigger(lambda _: self.enqueue("reset", start=None))
+        gui.add_command("Reset to the last start", hotkey="R").on_trigger(lambda _: self.enqueue("reset", start=None))
         self._button("Pause / resume (P)", "pause", "P")
+        self._button("One step while paused (S)", "step", "S")
         self.speed = gui.add_slider("Speed (× real time)", 0.25, 4.0, 0.25, 1.0)
         self.speed.on_update(lambda _: self.enqueue("speed", factor=self.speed.value))
         self.follow = gui.add_checkbox("Camera follows the robot", True)
@@ -114,18 +138,20 @@ class Controls:
         self.library_note = gui.add_markdown("")
         self.library_md = gui.add_markdown("")
 
-    def _new_automaton(self, behaviours: list[str], features: list[str]) -> None:
+    def _new_automaton(self, behaviours: list[str], features: list[str], first: dict[str, Any]) -> None:
         gui = self.gui
-        self.name = gui.add_text("Name", "ball_servo")
-        self.states = gui.add_text("States (name=behaviour, one per line or comma-separated)", DEFAULT_STATES.replace(", ", ",\n"),
+        self.name = gui.add_text("Name", first["name"])
+        self.states = gui.add_text("States (name=behaviour, one per line or comma-separated)", first["states"].replace(", ", ",\n"),
                                    multiline=True)
         self.behaviour = gui.add_dropdown("Behaviour", behaviours, initial_value=behaviours[0])
         self.behaviour_md = gui.add_markdown("")
         self.behaviour.on_update(lambda _: self.enqueue("describe", behaviour=self.behaviour.value))
         self.state_name = gui.add_text("State name", "", hint="empty: the behaviour's name")
+        self.bindings = gui.add_text("Bindings (parameter=target)", "", hint="for an automaton with parameters, e.g. target=key")
         gui.add_button("Add this state").on_click(lambda _: self.enqueue(
-            "add_state", text=self.states.value, name=self.state_name.value, behaviour=self.behaviour.value))
-        self.features = {f: gui.add_checkbox(f, f in DEFAULT_FEATURES) for f in features}
+            "add_state", text=self.states.value, name=self.state_name.value, behaviour=self.behaviour.value,
+            bindings=self.bindings.value))
+        self.features = {f: gui.add_checkbox(f, f in first["features"]) for f in features}
         self.learner_md = gui.add_markdown(LEARNER_HELP)
         self.stateless = gui.add_checkbox("Stateless (one classifier for all states)", False)
         self.min_leaf = gui.add_number("Pruning: examples per leaf at least", 1, min=1, step=1)

@@ -1,4 +1,7 @@
-"""The panel's library folder: list, delete, download and upload, all through :mod:`hfa.library`.
+"""The panel's library folder (list, delete, download, upload, all through :mod:`hfa.library`) and what the form builds from it.
+
+A state of a new automaton is written ``name=behaviour``; a library automaton with parameters is
+bound to the world's targets in the same line, ``go_key=automaton:go_to(target=key)``.
 
 An uploaded file is validated with :func:`hfa.library.parse` and refused with the loader's own
 message. An accepted one is merged: its automata are added to the library or replace those of the
@@ -8,9 +11,12 @@ refused upload leaves the library as it was.
 
 from __future__ import annotations
 
+import itertools
 import json
+import re
 import tempfile
 from pathlib import Path
+from typing import Any
 
 from hfa.errors import LibraryError
 from hfa.library import FORMAT_VERSION, Library, parse
@@ -21,23 +27,48 @@ AUTOMATON = "automaton:"
 """How a state written as ``name=automaton:NAME`` names a library automaton."""
 
 
-def parse_states(text: str) -> dict[str, dict[str, str]]:
-    """``"left=turn_left, sub=automaton:ball_servo"`` (commas or new lines between states) as a session's states."""
-    states: dict[str, dict[str, str]] = {}
-    for part in (p.strip() for p in text.replace("\n", ",").split(",")):
+_STATE_SPLIT = re.compile(r",(?![^()]*\))")
+"""Commas between states, not those between the bindings in ``go_to(a=key, b=door)``."""
+
+
+def parse_bindings(text: str, where: str) -> dict[str, str]:
+    """``"target=key, side=left"`` as ``{parameter: target}``; SessionError names ``where``."""
+    bindings: dict[str, str] = {}
+    for part in (p.strip() for p in text.split(",")):
+        if not part:
+            continue
+        param, sep, target = (s.strip() for s in part.partition("="))
+        if not sep or not param.isidentifier() or not target:
+            raise SessionError(f"{where}: {part!r} is not parameter=target (e.g. target=key)")
+        if param in bindings:
+            raise SessionError(f"{where}: parameter {param!r} is bound twice")
+        bindings[param] = target
+    return bindings
+
+
+def parse_states(text: str) -> dict[str, dict[str, Any]]:
+    """``"left=turn_left, go_key=automaton:go_to(target=key)"`` (commas or new lines between states) as a session's states."""
+    states: dict[str, dict[str, Any]] = {}
+    for part in (p.strip() for p in _STATE_SPLIT.split(text.replace("\n", ","))):
         if not part:
             continue
         name, sep, ref = (s.strip() for s in part.partition("="))
-        if not sep or not name or not ref:
-            raise SessionError(f"states: {part!r} is not name=behaviour (e.g. left=turn_left or sub={AUTOMATON}NAME)")
+        bound = re.fullmatch(r"([^()]+)\((.*)\)", ref)
+        if not sep or not name or not ref or ("(" in ref and bound is None):
+            raise SessionError(f"states: {part!r} is not name=behaviour (e.g. left=turn_left, sub={AUTOMATON}NAME or "
+                               f"go_key={AUTOMATON}go_to(target=key))")
         if name in states:
             raise SessionError(f"states: {name!r} is named twice")
+        bindings = parse_bindings(bound.group(2), f"states: {name!r}") if bound else {}
+        ref = bound.group(1).strip() if bound else ref
         states[name] = {"automaton": ref[len(AUTOMATON):]} if ref.startswith(AUTOMATON) else {"atomic": ref}
+        if bindings:
+            states[name]["bindings"] = bindings
     return states
 
 
-def add_state(text: str, name: str, behaviour: str) -> tuple[str, str]:
-    """``text`` with one more state running ``behaviour``, and that state's name.
+def add_state(text: str, name: str, behaviour: str, bindings: str = "") -> tuple[str, str]:
+    """``text`` with one more state running ``behaviour`` (its parameters bound as ``bindings`` says), and that state's name.
 
     An empty ``name`` becomes the behaviour's own (a library automaton's name), numbered on if taken.
     """
@@ -48,9 +79,29 @@ def add_state(text: str, name: str, behaviour: str) -> tuple[str, str]:
         added, n = f"{base}{n}", n + 1
     if added in states:
         raise SessionError(f"states: {added!r} is named twice")
-    line = f"{added}={behaviour}"
+    bound = parse_bindings(bindings, f"state {added!r}")
+    line = f"{added}={behaviour}" + (f"({', '.join(f'{k}={v}' for k, v in bound.items())})" if bound else "")
     parse_states(line)
     return (f"{text.rstrip().rstrip(',')},\n{line}" if states else line), added
+
+
+def check_targets(bindings: dict[str, str], world, where: str) -> None:
+    """Refuse a binding to a target the world does not have, naming it and the world's targets."""
+    for param, target in bindings.items():
+        if target not in world.targets:
+            raise SessionError(f"{where}: {param}={target!r}: the world has no target {target!r}; its targets: {list(world.targets)}")
+
+
+def feature_choices(world) -> dict[str, Any]:
+    """The features a new automaton may use, by their label: a plain one by name, a parameterised one bound to each target (``visible(key)``)."""
+    out: dict[str, Any] = {}
+    for f in world.features:
+        if not f.parameters:
+            out[f.name] = f.name
+            continue
+        for combo in itertools.product(world.targets, repeat=len(f.parameters)):
+            out[f"{f.name}({', '.join(combo)})"] = {**f.to_dict(), "bindings": dict(zip(f.parameters, combo))}
+    return out
 
 
 class LibraryOps:

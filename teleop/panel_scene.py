@@ -1,128 +1,79 @@
-"""The panel's 3D view: the world's bodies drawn in a viser scene, and a camera that follows the robot.
+"""The panel's 3D view: the world's scene drawn with viser primitives, and a camera that follows its body.
 
-A pybullet world (one with a ``client_id``, as :class:`humanoid.world.HumanoidWorld`) is mirrored
-shape by shape from pybullet's own visual shapes, so the robot's links move with its joints
-exactly as simulated and the field needs no second description. The toy world has no bodies; it
-is drawn as a box on the plane with the ball on its pillar. Scenes are built and updated only
-from the control loop's thread.
+The panel knows no simulator. A world that offers views (:class:`hfa.world.Views`) describes
+its scene as plain shapes (boxes, spheres, cylinders with poses and colours); each becomes a viser
+primitive, moved in place while it keeps its look, and redrawn when its size or colour changes
+(a door that opens) or when it comes or goes (a key picked up). The camera follows what the
+world's ``focus`` names. Scenes are built and updated only from the control loop's thread.
 """
 
 from __future__ import annotations
 
 import math
+from collections import Counter
 
 import numpy as np
 
-from humanoid.quat import from_pybullet
-
-ROBOT_RGB = (170, 170, 185)
-TOY_ROBOT_RGB = (40, 90, 230)
-"""The toy robot is blue: it stands out from the field, the pillar and the ball."""
-GROUND_RGB = (46, 128, 46)
-BALL_RGB = (255, 115, 0)
-PILLAR_RGB = (56, 158, 66)
+from hfa.world import Focus, Shape, Views
 
 
 def _rgb(rgba) -> tuple[int, int, int]:
-    rgb = tuple(int(round(255 * c)) for c in rgba[:3])
-    return ROBOT_RGB if rgb == (255, 255, 255) else rgb
+    return tuple(int(round(255 * min(max(c, 0.0), 1.0))) for c in rgba[:3])
 
 
-class PybulletScene:
-    """Every visual shape of a pybullet client, one viser frame per link, posed on each update."""
+class SceneView:
+    """The world's shapes in a viser scene, one primitive per shape, updated in one batch per frame."""
 
     def __init__(self, server, world, *, root: str = "/world") -> None:
         self.server, self.world, self.root = server, world, root
-        self._root = None
+        self._drawn: dict[str, tuple[tuple, object, tuple]] = {}  # key -> (look, handle, pose)
         self.rebuild()
 
     def rebuild(self) -> None:
-        """Draw the bodies anew (a reset rebuilds the simulation)."""
-        from humanoid._pybullet import pybullet as p
-
-        if self._root is not None:
-            self._root.remove()
-        c = self.world.client_id
-        self._root = self.server.scene.add_frame(self.root, show_axes=False)
-        self._moving: list[tuple[int, int, object]] = []
-        for i in range(p.getNumBodies(physicsClientId=c)):
-            body = p.getBodyUniqueId(i, physicsClientId=c)
-            moving = p.getNumJoints(body, physicsClientId=c) > 0 or p.getDynamicsInfo(body, -1, physicsClientId=c)[0] > 0
-            frames: dict[int, object] = {}
-            for n, shape in enumerate(p.getVisualShapeData(body, physicsClientId=c)):
-                link, geom, dims, pos, orn, rgba = shape[1], shape[2], shape[3], shape[5], shape[6], shape[7]
-                if link not in frames:
-                    frames[link] = self.server.scene.add_frame(f"{self.root}/b{body}/l{link}", show_axes=False)
-                    self._pose(p, body, link, frames[link])
-                    if moving:
-                        self._moving.append((body, link, frames[link]))
-                self._add_shape(f"{self.root}/b{body}/l{link}/s{n}", p, geom, dims, pos, from_pybullet(orn), _rgb(rgba))
-
-    def _add_shape(self, name, p, geom, dims, pos, wxyz, rgb) -> None:
-        scene = self.server.scene
-        if geom == p.GEOM_BOX:
-            scene.add_box(name, color=rgb, dimensions=tuple(dims), position=pos, wxyz=wxyz)
-        elif geom == p.GEOM_SPHERE:
-            scene.add_icosphere(name, radius=dims[0], color=rgb, position=pos, wxyz=wxyz)
-        elif geom == p.GEOM_CYLINDER:
-            scene.add_cylinder(name, radius=dims[1], height=dims[0], color=rgb, position=pos, wxyz=wxyz)
-
-    def _pose(self, p, body: int, link: int, frame) -> None:
-        c = self.world.client_id
-        if link == -1:  # pybullet reports the base's inertial frame, not its URDF frame
-            com_pos, com_orn = p.getBasePositionAndOrientation(body, physicsClientId=c)
-            info = p.getDynamicsInfo(body, -1, physicsClientId=c)
-            pos, orn = p.multiplyTransforms(com_pos, com_orn, *p.invertTransform(info[3], info[4]))
-        else:
-            state = p.getLinkState(body, link, computeForwardKinematics=True, physicsClientId=c)
-            pos, orn = state[4], state[5]
-        frame.position, frame.wxyz = pos, from_pybullet(orn)
+        """Draw the scene anew (a reset may rebuild the world's bodies)."""
+        for _, handle, _ in self._drawn.values():
+            handle.remove()
+        self._drawn = {}
+        self.update()
 
     def update(self) -> None:
-        """Move every moving link to its simulated pose, in one batch."""
-        from humanoid._pybullet import pybullet as p
-
+        """Move every shape to where the world has it now; add, redraw or remove those that changed."""
+        if not isinstance(self.world, Views):
+            return
+        seen: Counter[str] = Counter()
+        keep = set()
         with self.server.atomic():
-            for body, link, frame in self._moving:
-                self._pose(p, body, link, frame)
+            for shape in self.world.scene():
+                key = f"{shape.name}#{seen[shape.name]}".replace("/", ".")
+                seen[shape.name] += 1
+                keep.add(key)
+                look, pose = (shape.kind, shape.size, shape.rgba), (shape.position, shape.wxyz())
+                drawn = self._drawn.get(key)
+                if drawn is not None and drawn[0] != look:
+                    drawn[1].remove()
+                    drawn = None
+                if drawn is None:
+                    self._drawn[key] = (look, self._add(f"{self.root}/{key}", shape), pose)
+                elif drawn[2] != pose:
+                    drawn[1].position, drawn[1].wxyz = pose
+                    self._drawn[key] = (look, drawn[1], pose)
+            for key in set(self._drawn) - keep:
+                self._drawn.pop(key)[1].remove()
 
-    def robot_pose(self) -> tuple[float, float, float]:
-        """``(x_m, y_m, yaw_rad)`` of the robot, for the follow camera."""
-        x, y, yaw = self.world.robot.base_pose()
-        return float(x), float(y), float(yaw)
+    def _add(self, name: str, shape: Shape):
+        scene, rgb, opacity = self.server.scene, _rgb(shape.rgba), (shape.rgba[3] if shape.rgba[3] < 1.0 else None)
+        where = {"position": shape.position, "wxyz": shape.wxyz(), "opacity": opacity}
+        if shape.kind == "box":
+            return scene.add_box(name, color=rgb, dimensions=tuple(shape.size), **where)
+        if shape.kind == "sphere":
+            return scene.add_icosphere(name, radius=shape.size[0], color=rgb, **where)
+        if shape.kind == "cylinder":
+            return scene.add_cylinder(name, radius=shape.size[0], height=shape.size[1], color=rgb, **where)
+        raise ValueError(f"shape {shape.name!r}: kind must be box, sphere or cylinder, got {shape.kind!r}")
 
-
-class ToyScene:
-    """The toy world: the robot as a box with a nose, the ball on its pillar at the origin."""
-
-    def __init__(self, server, world, *, root: str = "/world") -> None:
-        self.server, self.world = server, world
-        scene = server.scene
-        scene.add_box(f"{root}/ground", color=GROUND_RGB, dimensions=(6.0, 6.0, 0.002))
-        height = 0.36
-        scene.add_cylinder(f"{root}/pillar", radius=0.03, height=height, color=PILLAR_RGB,
-                           position=(0, 0, height / 2))
-        scene.add_icosphere(f"{root}/ball", radius=world.ball_radius_m, color=BALL_RGB, position=(0, 0, height))
-        self.robot = scene.add_frame(f"{root}/robot", show_axes=False)
-        scene.add_box(f"{root}/robot/body", color=TOY_ROBOT_RGB, dimensions=(0.08, 0.12, 0.4), position=(0, 0, 0.2))
-        scene.add_box(f"{root}/robot/nose", color=(40, 40, 40), dimensions=(0.04, 0.04, 0.04), position=(0.06, 0, 0.36))
-        self.update()
-
-    def rebuild(self) -> None:
-        """Nothing to rebuild: the toy's bodies never change."""
-        self.update()
-
-    def update(self) -> None:
-        x, y, yaw = self.robot_pose()
-        self.robot.position, self.robot.wxyz = (x, y, 0.0), (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
-
-    def robot_pose(self) -> tuple[float, float, float]:
-        return float(self.world.x), float(self.world.y), float(self.world.yaw)
-
-
-def make_scene(server, world):
-    """The scene for ``world``: mirrored from pybullet if it has a client, else the toy's drawing."""
-    return PybulletScene(server, world) if hasattr(world, "client_id") else ToyScene(server, world)
+    def focus(self) -> Focus | None:
+        """What the camera follows, if the world names anything."""
+        return self.world.focus() if isinstance(self.world, Views) else None
 
 
 class FollowCamera:
@@ -136,8 +87,7 @@ class FollowCamera:
     camera goes behind the robot again.
     """
 
-    def __init__(self, *, distance_m: float = 1.2, height_m: float = 0.7) -> None:
-        self.distance_m, self.height_m = distance_m, height_m
+    def __init__(self) -> None:
         self._targets: dict[int, np.ndarray] = {}
         self._reported: set[int] = set()
         self._watched: set[int] = set()
@@ -146,9 +96,10 @@ class FollowCamera:
         """Put every camera behind the robot again on the next update."""
         self._targets.clear()
 
-    def update(self, clients: dict, pose: tuple[float, float, float]) -> None:
-        x, y, yaw = pose
-        target = np.array([x, y, 0.25])
+    def update(self, clients: dict, focus: Focus) -> None:
+        """Look at ``focus`` from every tab that has reported its camera (from behind it after a reset)."""
+        x, y, yaw, distance = focus.x, focus.y, focus.yaw, focus.distance
+        target = np.array([x, y, 0.2 * distance])
         for client_id, client in clients.items():
             if client_id not in self._watched:
                 self._watched.add(client_id)
@@ -157,7 +108,7 @@ class FollowCamera:
                 continue
             last = self._targets.get(client_id)
             if last is None:
-                offset = np.array([-self.distance_m * math.cos(yaw), -self.distance_m * math.sin(yaw), self.height_m])
+                offset = np.array([-distance * math.cos(yaw), -distance * math.sin(yaw), 0.6 * distance])
             elif np.allclose(last, target):
                 continue
             else:

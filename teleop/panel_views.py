@@ -1,9 +1,9 @@
-"""The panel's live views: both camera images with the detected blob boxed, and rolling feature plots.
+"""The panel's live views: the world's frames with their captions, and rolling feature plots.
 
-Camera images are rendered for the panel (small, at the panel's frame rate), separately from
-the detector's own renders, and the box drawn is the detector's report, in native pixels scaled
-to the image. Worlds without cameras (the toy) show none. Plots are uPlot charts of the last
-``window_s`` seconds; a categorical feature is plotted as the index of its value.
+Frames are the world's own pictures for people (:meth:`hfa.world.Views.frames`: camera images,
+a top view, a grid), each with the world's caption below it, sent in one batch so that a caption
+and its image always go together. A world without views shows none. Plots are uPlot charts of
+the last ``window_s`` seconds; a categorical feature is plotted as the index of its value.
 """
 
 from __future__ import annotations
@@ -12,72 +12,36 @@ from collections import deque
 
 import numpy as np
 
-BOX_RGB = (255, 0, 255)
-CAMERAS = (("left", "master"), ("right", "slave"))
-"""Camera names as the robot reports them, and the role each plays for the blob detector."""
+from hfa.world import Views
 
 
-def draw_box(image: np.ndarray, box_px, *, scale: float, rgb=BOX_RGB, width_px: int = 2) -> np.ndarray:
-    """``image`` with the rectangle ``(u0, v0, u1, v1)`` (native pixels, times ``scale``) drawn on it."""
-    h, w = image.shape[:2]
-    u0, v0, u1, v1 = (int(round(c * scale)) for c in box_px)
-    u0, u1 = max(0, min(u0, w - 1)), max(0, min(u1, w))
-    v0, v1 = max(0, min(v0, h - 1)), max(0, min(v1, h))
-    out = image.copy()
-    out[v0:v0 + width_px, u0:u1] = rgb
-    out[max(v1 - width_px, 0):v1, u0:u1] = rgb
-    out[v0:v1, u0:u0 + width_px] = rgb
-    out[v0:v1, max(u1 - width_px, 0):u1] = rgb
-    return out
+class FrameViews:
+    """One image per frame of the world, each with its caption below it, refreshed from the world's views."""
 
-
-class CameraViews:
-    """Two images, one per camera, each with its caption below it, refreshed from a pybullet world with a stereo head.
-
-    The caption and the box come from the same report of the detector: a camera's caption says
-    "ball boxed" exactly when its image has the box drawn.
-    """
-
-    def __init__(self, server, world, *, width_px: int = 160) -> None:
-        from humanoid.camera import NATIVE_WIDTH_PX, Window
-
-        gui = server.gui
-        self.server, self.world, self.window, self.scale = server, world, Window.full(width_px), width_px / NATIVE_WIDTH_PX
-        blank = np.zeros((self.window.height_px, self.window.width_px, 3), np.uint8)
-        self.images, self.captions = {}, {}
-        for name, role in CAMERAS:
-            self.images[name] = gui.add_image(blank, label=None, format="png")  # lossless: the box keeps its colour
-            self.captions[name] = gui.add_markdown(caption(name, role, None))
+    def __init__(self, server, world) -> None:
+        self.server, self.world = server, world
+        self.images, self.captions, self._sent = {}, {}, {}
+        frames, captions = world.frames(), world.captions()
+        for name, image in frames.items():
+            self.images[name] = server.gui.add_image(image, label=None, format="png")  # lossless: a box keeps its colour
+            self.captions[name] = server.gui.add_markdown(captions.get(name, f"↑ {name}"))
 
     def update(self) -> None:
-        from humanoid.camera import render
-
-        poses = self.world.robot.camera_poses()
-        sighting = self.world.sighting
-        frames = {}
-        for name, role in CAMERAS:
-            rgb = render(self.world.client_id, poses[name], self.window)
-            blob = sighting.blob if sighting.camera == role else None
-            if blob is not None:
-                rgb = draw_box(rgb, (blob.u0, blob.v0, blob.u1, blob.v1), scale=self.scale)
-            frames[name] = (rgb, caption(name, role, blob))
+        frames, captions = self.world.frames(), self.world.captions()
         with self.server.atomic():
-            for name, (rgb, text) in frames.items():
-                self.images[name].image = rgb
+            for name, image in frames.items():
+                if name not in self.images:
+                    continue
+                if not np.array_equal(self._sent.get(name), image):  # every send is a message to every tab
+                    self.images[name].image, self._sent[name] = image, image
+                text = captions.get(name, f"↑ {name}")
                 if self.captions[name].content != text:
                     self.captions[name].content = text
 
 
-def caption(name: str, role: str, blob) -> str:
-    """What a camera's image shows: the ball boxed (and where), or no ball."""
-    if blob is None:
-        return f"↑ {name} camera ({role}): no ball detected"
-    return f"↑ {name} camera ({role}): **ball boxed** at x = {blob.x_px:.0f} px (the features come from this camera)"
-
-
-def has_cameras(world) -> bool:
-    """True iff ``world`` is a pybullet world with a stereo head the panel can render."""
-    return hasattr(world, "client_id") and hasattr(world, "robot") and hasattr(world, "sighting")
+def frame_views(server, world) -> FrameViews | None:
+    """The frames of a world that offers views and has any, else None."""
+    return FrameViews(server, world) if isinstance(world, Views) and world.frames() else None
 
 
 def _y_scale(feature):

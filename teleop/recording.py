@@ -9,6 +9,8 @@ it drives, from the paper's three start poses:
 * ``approach-and-stop``: the paper's hierarchy. Phase 1 trains and saves ``approach`` (the same
   4-state servo); phase 2 trains ``approach_and_stop`` with the states ``approach`` (the saved
   automaton) and ``stop``, over the ball's size: approach until the ball is big enough, then stop.
+  How big is the world's own stop teacher's to say (its camera), registered with the world id
+  (``hfa.registry.demonstrator(id, "stop_when_big")``), so a world without one has no such recipe.
 * ``monolithic-approach-and-stop``: the same task as one 5-state automaton over the episodes of
   both hierarchy phases (the paper's comparison; not shipped). A novice's mistakes apply to the
   servo phase only; the stop rule is always the expert's.
@@ -24,8 +26,9 @@ import os
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
+from hfa import registry
 from teleop import demonstration, worlds
-from teleop.demonstrators import ExpertDemonstrator, NoviceDemonstrator, StopWhenBigDemonstrator, VectorDemonstrator, ball_size_at
+from teleop.demonstrators import ExpertDemonstrator, NoviceDemonstrator, VectorDemonstrator
 from teleop.journal import Journal
 from teleop.script import Episode, run
 from teleop.session import Session
@@ -33,8 +36,6 @@ from teleop.session import Session
 BALL_SERVO_STATES = {"left": "turn_left", "right": "turn_right", "forwardL": "walk_forward", "forwardR": "walk_forward"}
 BALL_SERVO_FEATURES = ("ball_x", "ball_visible")
 """The ball's size is left out of the servo: it would let trees split on distance (docs/decisions.md)."""
-STOP_DISTANCE_M = 0.27
-"""Where the hierarchy's demonstrator stops the robot: inside the 15-40 cm the task asks for."""
 
 SERVO_PLAN = [
     Episode(seed=11, start=1), Episode(seed=12, start=2), Episode(seed=13, start=3),
@@ -63,19 +64,22 @@ def _play(session: Session, demonstrator, plan, on_tick) -> Session:
         session.close()
 
 
-def ball_servo(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None) -> list[Session]:
-    """Record the 4-state ball-servo automaton."""
-    s = _session(world, spec, library, journal_dir, SERVO_PLAN[0], name="ball_servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES)
+def ball_servo(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None, reaction_s: float = 0.0) -> list[Session]:
+    """Record the 4-state ball-servo automaton (``reaction_s``: the person's measured reaction time, compensated in the examples)."""
+    s = _session(world, spec, library, journal_dir, SERVO_PLAN[0], name="ball_servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES,
+                 reaction_s=reaction_s)
     return [_play(s, demonstrator, SERVO_PLAN, on_tick)]
 
 
-def approach_and_stop(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None) -> list[Session]:
-    """Record "approach" (taught by ``demonstrator``), then "approach until the ball is big enough, then stop" on top of it."""
-    first = _session(world, spec, library, journal_dir, APPROACH_PLAN[0], name="approach", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES)
+def approach_and_stop(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None, reaction_s: float = 0.0) -> list[Session]:
+    """Record "approach" (taught by ``demonstrator``), then "approach until the ball is big enough, then stop" on top of it
+    (``reaction_s``: the person's measured reaction time, compensated in both phases' examples)."""
+    first = _session(world, spec, library, journal_dir, APPROACH_PLAN[0], name="approach", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES,
+                     reaction_s=reaction_s)
     _play(first, demonstrator, APPROACH_PLAN, on_tick)
     second = _session(world, spec, library, journal_dir, STOP_PLAN[0], name="approach_and_stop",
-                      states={"approach": {"automaton": "approach"}, "stop": "stop"}, features=("ball_size", "ball_visible"))
-    stopper = StopWhenBigDemonstrator(stop_size_px=ball_size_at(STOP_DISTANCE_M), reaction_s=demonstrator.reaction_s)
+                      states={"approach": {"automaton": "approach"}, "stop": "stop"}, features=("ball_size", "ball_visible"), reaction_s=reaction_s)
+    stopper = ExpertDemonstrator(protocol=registry.demonstrator(spec["id"], "stop_when_big"), reaction_s=demonstrator.reaction_s)
     _play(second, stopper, STOP_PLAN, on_tick)
     return [first, second]
 
@@ -88,13 +92,14 @@ def describe(demonstrator) -> str:
     return f"the scripted expert (reaction {demonstrator.reaction_s} s)"
 
 
-def monolithic_approach_and_stop(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None) -> list[Session]:
+def monolithic_approach_and_stop(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None,
+                                 reaction_s: float = 0.0) -> list[Session]:
     """The same task as one automaton (left, right, forwardL, forwardR, stop over x, visibility and size),
-    taught over the hierarchy's episodes: the paper's comparison (variant a)."""
+    taught over the hierarchy's episodes: the paper's comparison (variant a); ``reaction_s`` as for the hierarchy."""
     s = _session(world, spec, library, journal_dir, SERVO_PLAN[0], name="approach_and_stop_flat",
-                 states={**BALL_SERVO_STATES, "stop": "stop"}, features=(*BALL_SERVO_FEATURES, "ball_size"))
-    teacher = StopWhenBigDemonstrator(stop_size_px=ball_size_at(STOP_DISTANCE_M), servo=demonstrator.protocol,
-                                      reaction_s=demonstrator.reaction_s)
+                 states={**BALL_SERVO_STATES, "stop": "stop"}, features=(*BALL_SERVO_FEATURES, "ball_size"), reaction_s=reaction_s)
+    teacher = ExpertDemonstrator(protocol=registry.demonstrator(spec["id"], "stop_when_big", servo=demonstrator.protocol),
+                                 reaction_s=demonstrator.reaction_s)
     plan = [Episode(seed=e.seed, start=e.start, test=e.test, end_state="stop", time_limit_s=45.0) for e in APPROACH_PLAN + STOP_PLAN]
     return [_play(s, teacher, plan, on_tick)]
 

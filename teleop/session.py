@@ -110,13 +110,18 @@ class Session:
         world_spec: ``{"kind", "params"}`` if ``world`` was built by :func:`teleop.worlds.make_world`;
             recorded so that a journal or a demonstration can rebuild the world.
         observers: Called with every record, the ``begin`` record first.
+        reaction_s: The person's reaction time (0: none). A directive's transition example then
+            holds the features of ``reaction_s`` before it, what the person reacted to, so that
+            the automaton learns to switch when they decided rather than when the press landed
+            (its default example keeps the features at the press).
     """
 
     def __init__(self, world: World, *, name: str, states: Mapping[str, Any], features: Sequence[Any] = (),
                  library: str | Path | None = None, learner: Mapping[str, Any] | None = None,
                  examples: Iterable[Mapping[str, Any]] = (), seed: int = 0, start: Any = None,
                  parameters: Sequence[str] = (), bindings: Mapping[str, str] | None = None,
-                 world_spec: Mapping[str, Any] | None = None, observers: Iterable[Observer] = ()) -> None:
+                 world_spec: Mapping[str, Any] | None = None, observers: Iterable[Observer] = (),
+                 reaction_s: float = 0.0) -> None:
         if not isinstance(world, World):
             raise TypeError(f"world must be an hfa.world.World, got {type(world).__name__}")
         if not isinstance(states, Mapping) or not states:
@@ -160,6 +165,7 @@ class Session:
                 "seed": seed, "start": worlds.check_start(start), "world": dict(world_spec) if world_spec else None,
                 "library": str(self.library) if self.library else None,
                 **({"parameters": list(parameters), "bindings": dict(bindings or {})} if parameters or bindings else {}),
+                **({"reaction_s": reaction_s} if reaction_s else {}),
             }, "session")
         except ValueError as exc:
             raise SessionError(str(exc)) from None
@@ -168,6 +174,7 @@ class Session:
             self.trainer = Trainer(self.automaton, world, bindings=bindings)
         except UnboundParameter as exc:
             raise SessionError(str(exc)) from None
+        self.reaction_s = float(reaction_s)
         self.tick = 0
         self.episode = 0
         self.last_transition: dict[str, Any] | None = None
@@ -220,7 +227,7 @@ class Session:
             session = cls(world, name=begin["name"], states=begin["states"], features=begin["features"],
                           library=library, learner=begin["learner"], examples=begin["examples"], seed=begin["seed"],
                           start=begin["start"], parameters=begin.get("parameters", ()), bindings=begin.get("bindings"),
-                          world_spec=begin["world"])
+                          world_spec=begin["world"], reaction_s=begin.get("reaction_s", 0.0))
             # Compared with what the session itself loaded, so the digests and the automata are one read.
             for name, digest in begin["uses"].items():
                 found = session._begin["uses"].get(name)
@@ -326,7 +333,8 @@ class Session:
             if state not in self.state_names:
                 raise SessionError(f"{state!r} is not a state of {self.name!r}; states: {list(self.state_names)}")
             before = self.state
-            added = self.trainer.direct(state)
+            seen = self.observation(round(self.reaction_s / self.tick_s)) if self.reaction_s else None
+            added = self.trainer.direct(state, seen=seen)
             if self.state != before:
                 self.state_entered_tick = self.tick
             self.last_directive_tick = self.tick

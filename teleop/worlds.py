@@ -34,14 +34,24 @@ def check_start(start: Any, where: str = "start") -> Any:
 
 
 def parse_starts(text: str) -> list[Any]:
-    """``"1,2,3"``, ``"random"``, ``"key,door"`` or ``"x,y,yaw;x,y,yaw"`` (a single pose needs a ``;`` or a decimal point) as starts."""
+    """``"1,2,3"``, ``"random"``, ``"key,door"`` or ``"x,y,yaw;x,y,yaw"`` (a single pose needs a ``;`` or a
+    decimal point) as starts; with ``;`` a part may also be a start number (``"1;2;3;-2,0.5,0"``)."""
     if ";" in text or "." in text or "-" in text:
-        starts: list[Any] = [[float(v) for v in part.split(",")] for part in text.split(";") if part.strip()]
+        parts = [part.strip() for part in text.split(";") if part.strip()]
+        try:
+            starts = [int(part) if part.isdigit() else [float(v) for v in part.split(",")] for part in parts]
+        except ValueError:
+            raise ValueError(f"--starts: expected pose numbers or x,y,yaw separated by ';', got {text!r}") from None
     else:
         starts = [None if v.strip() == "random" else int(v) if v.strip().isdigit() else v.strip() for v in text.split(",") if v.strip()]
     if not starts:
         raise ValueError(f"--starts: no start in {text!r}")
     return [check_start(s, f"--starts {text!r}") for s in starts]
+
+
+def starts_text(starts) -> str:
+    """The ``--starts`` text :func:`parse_starts` reads back as ``starts``."""
+    return ";".join(start_label(s) for s in starts)
 
 
 def start_label(start: Any) -> str:
@@ -70,6 +80,26 @@ def check_spec(spec: Any, where: str = "world") -> dict[str, Any]:
 def is_legacy(spec: Any) -> bool:
     """True for a world named the old way, by kind."""
     return isinstance(spec, Mapping) and "kind" in spec and "id" not in spec
+
+
+def identical_trials(spec: Mapping[str, Any], *, sees: bool = True) -> bool:
+    """True when every trial from a start is the same run whatever its seed, as the world's
+    registration declares (:meth:`hfa.registry.WorldSpec.identical_trials`): for a controller that
+    looks through the sensors (``sees``) sensor noise counts, for one that does not only the rest."""
+    spec = check_spec(spec)
+    return registry.spec(spec["id"]).identical_trials(spec["params"], sees=sees)
+
+
+def noise_params(spec: Mapping[str, Any]) -> list[str]:
+    """The parameters that make a world's trials differ (what to give for independent trials)."""
+    return [p.name for p in registry.spec(check_spec(spec)["id"]).params if p.noise]
+
+
+def evaluation_spec(spec: Mapping[str, Any]) -> dict[str, Any]:
+    """The world an evaluation runs in: the registration's evaluation parameters (noise, so that
+    trials differ) under the ones ``spec`` gives."""
+    spec = check_spec(spec)
+    return check_spec({"id": spec["id"], "params": {**registry.spec(spec["id"]).evaluation, **spec["params"]}})
 
 
 def tick_s(spec: Mapping[str, Any]) -> float:

@@ -33,9 +33,9 @@ PROBE = Path(__file__).with_name("portability_probe.py")
 PINNED = {
     "shaping_fingerprints": {name: digest for name, (_, digest) in CONFIGS.items()},
     "shaping_experiments": "ae17469bde8c2f94",
-    "hfa_trees": "26fba70bdac88e72",
+    "hfa_trees": "bedf4b1fbc711afa",
     "humanoid_trajectory": {"features": "e4c4eeb6d7be0d37", "poses_um": "f931117ab8cfcf31"},
-    "demo_replay": {"examples_match": True, "library": "6f94381ef7817fd3"},
+    "demo_replay": {"examples_match": True, "library": "293b7c6249fef7b4"},
 }
 _AVX512 = ("AVX512_ICL", "AVX512_SPR")
 LEVELS = {

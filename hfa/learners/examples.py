@@ -67,17 +67,21 @@ class ExampleSet:
     examples: list[Example] = field(default_factory=list)
     n_directives: int = 0
 
-    def record(self, state: str, next_state: str, features: Mapping[str, Any], *, time_s: float, correction: bool = False) -> list[Example]:
+    def record(self, state: str, next_state: str, features: Mapping[str, Any], *, time_s: float, correction: bool = False,
+               seen: Mapping[str, Any] | None = None) -> list[Example]:
         """Apply the paper's rule for one directive and return the examples it added.
 
         Directing the behaviour already running adds nothing (it is not a *new* behaviour).
+        ``seen``: the features the demonstrator decided from, a reaction time before the press
+        (default: ``features``). The transition holds them (switch where the person decided); the
+        default holds ``features``, where the new behaviour began.
         """
         if next_state == state:
             return []
         self.n_directives += 1
         kind = "correction" if correction else "directive"
         added = [
-            Example(state, dict(features), next_state, float(time_s), kind, self.n_directives),
+            Example(state, dict(features if seen is None else seen), next_state, float(time_s), kind, self.n_directives),
             Example(next_state, dict(features), next_state, float(time_s), "default", self.n_directives),
         ]
         self.examples.extend(added)

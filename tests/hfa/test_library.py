@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 import textwrap
+import warnings
 
 import numpy as np
 import pytest
@@ -16,8 +17,9 @@ from hypothesis import strategies as st
 
 from hfa import START, Automaton, FeatureUse, State, Trainer, boolean, categorical, continuous, toroidal, trivial
 from hfa.behaviors import Stop, TurnLeft, TurnRight, WalkForward
-from hfa.errors import LibraryError, RecursionRefused, SaveConflict
-from hfa.library import FORMAT_VERSION, MAX_DEPTH, Library, parse
+from hfa.errors import FormatMigrated, LibraryError, RecursionRefused, SaveConflict
+from hfa.library import FORMAT_VERSION, MAX_DEPTH, Library, migrate, parse, to_entry
+from hfa.registry import make
 from hfa.learners import TransitionLearner
 from hfa.testing import ScriptedBehaviour, ScriptedWorld
 
@@ -53,6 +55,11 @@ def fetch(sub):
     return auto.fit()
 
 
+def current(automata):
+    """Hand-written entries (states without bindings, no world) as a document of the current version."""
+    return migrate({"format_version": 1, "automata": automata})
+
+
 @pytest.fixture
 def lib(tmp_path):
     library = Library(tmp_path / "lib.json")
@@ -62,11 +69,104 @@ def lib(tmp_path):
 
 def test_the_file_is_versioned_readable_json(lib):
     doc = json.loads(lib.path.read_text())
-    assert doc["format_version"] == FORMAT_VERSION == 1
+    assert doc["format_version"] == FORMAT_VERSION == 2
     assert sorted(doc["automata"]) == ["approach", "fetch"] == lib.names()
     assert doc["automata"]["fetch"]["states"]["go"] == {"behavior": {"automaton": "approach"}, "bindings": {"thing": "$obj"}}
     assert doc["automata"]["approach"]["features"][-1] == {"name": "distance_to", "kind": "continuous", "parameters": ["to"],
                                                          "bindings": {"to": "$thing"}}
+
+
+def test_an_entry_names_the_world_it_was_taught_in(tmp_path):
+    world = make("hfa/Toy-v0", drift_deg_s=2.0)
+    auto = Automaton("servo", {"walk": WalkForward(), "left": TurnLeft()}, [boolean("ball_visible")])
+    trainer = Trainer(auto, world)
+    trainer.direct("walk")
+    lib = Library(tmp_path / "lib.json")
+    lib.save(auto.fit())
+    assert lib.entry("servo")["world"] == {"id": "hfa/Toy-v0", "params": {"drift_deg_s": 2.0}}
+    assert lib.load("servo").world == {"id": "hfa/Toy-v0", "params": {"drift_deg_s": 2.0}}
+
+
+def as_version_1(path):
+    """Write the library at ``path`` as version 1 wrote it: no world in the entries, and (as version 1
+    allowed) a state without its empty bindings."""
+    doc = json.loads(path.read_text())
+    for entry in doc["automata"].values():
+        del entry["world"]
+    del doc["automata"]["approach"]["states"]["walk"]["bindings"]
+    doc["format_version"] = 1
+    old = path.with_name("v1.json")
+    old.write_text(json.dumps(doc, indent=1))
+    return old
+
+
+def test_a_version_1_file_loads_with_one_notice_and_the_same_automata(lib):
+    old = as_version_1(lib.path)
+    before = old.read_bytes()
+    with pytest.warns(FormatMigrated) as caught:
+        fetch_v1 = Library(old).load("fetch")
+    assert len(caught) == 1 and str(caught[0].message) == (
+        f"{old}: library format version 1, read as version 2 (its entries name no world); "
+        "the file becomes version 2 at its next save, or now with `hfa library migrate`")
+    assert old.read_bytes() == before  # reading never writes
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the notice is given once per file and process
+        assert Library(old).names() == ["approach", "fetch"]
+    assert fetch_v1.world is None and fetch_v1.states["go"].bindings == {"thing": "$obj"}
+    sub = fetch_v1.states["go"].behavior
+    assert sub.states["walk"].bindings == {} and sub.feature_uses[4].bindings == {"to": "$thing"}
+    assert to_entry(sub) == {**lib.entry("approach"), "world": None}  # the same automaton, examples and trees
+    rng = np.random.default_rng(7)
+    fresh = lib.load("approach")
+    for _ in range(200):
+        vector, state = random_vector(rng), str(rng.choice([START, *APPROACH_STATES]))
+        assert sub.transition(state, vector) == fresh.transition(state, vector)
+
+
+def test_a_save_to_a_version_1_file_writes_version_2_and_keeps_every_entry(lib):
+    old = as_version_1(lib.path)
+    with pytest.warns(FormatMigrated):
+        Library(old).save(trivial(Stop(), "halt"))
+    doc = json.loads(old.read_text())
+    assert doc["format_version"] == 2 and sorted(doc["automata"]) == ["approach", "fetch", "halt"]
+    assert doc["automata"]["approach"]["states"]["walk"]["bindings"] == {} and doc["automata"]["fetch"]["world"] is None
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # version 2 now: no notice
+        assert Library(old).names() == ["approach", "fetch", "halt"]
+
+
+def test_migrate_rewrites_a_version_1_file_atomically_and_names_its_world(lib, monkeypatch):
+    old = as_version_1(lib.path)
+    replaced = []
+    real = os.replace
+    monkeypatch.setattr(os, "replace", lambda a, b: (replaced.append((a, b)), real(a, b))[1])
+    done = Library(old).migrate({"id": "hfa/Toy-v0", "params": {}})
+    assert done == {"from_version": 1, "n_automata": 2, "n_named": 2}
+    assert len(replaced) == 1 and str(replaced[0][1]) == str(old)  # written beside and renamed over: never half-written
+    assert sorted(p.name for p in old.parent.iterdir()) == ["lib.json", "lib.json.lock", "v1.json", "v1.json.lock"]
+    doc = json.loads(old.read_text())
+    assert doc["format_version"] == 2 and {e["world"]["id"] for e in doc["automata"].values()} == {"hfa/Toy-v0"}
+    assert Library(old).migrate() == {"from_version": 2, "n_automata": 2, "n_named": 0}
+
+
+def test_migrate_refuses_a_malformed_world_and_leaves_the_file(lib):
+    old = as_version_1(lib.path)
+    before = old.read_bytes()
+    with pytest.raises(LibraryError, match=r"v1.json: cannot name the world: world.id: must look like 'namespace/Name-v0', got 'toy'"):
+        Library(old).migrate({"id": "toy", "params": {}})
+    assert old.read_bytes() == before
+
+
+@pytest.mark.parametrize("version, says", [(3, "says 3 (a newer toolkit wrote it: upgrade to read it)"), (0, "says 0"), ("2", "says '2'")])
+def test_an_unknown_version_is_refused_naming_the_file_the_field_and_the_value(lib, version, says):
+    doc = json.loads(lib.path.read_text())
+    doc["format_version"] = version
+    lib.path.write_text(json.dumps(doc))
+    with pytest.raises(LibraryError) as info:
+        Library(lib.path).names()
+    assert str(info.value) == f"{lib.path}: format_version: this toolkit reads versions 1, 2, the file {says}"
+    with pytest.raises(LibraryError, match="format_version"):
+        Library(lib.path).migrate()
 
 
 def test_saving_discards_unused_states(lib):
@@ -265,12 +365,12 @@ BAD = {
     "truncated": (lambda text, doc: text[: len(text) // 2], ["not a valid JSON document"]),
     "empty": (lambda text, doc: "", ["not a valid JSON document"]),
     "top level list": (lambda text, doc: "[]", ["top level must be an object"]),
-    "future version": (lambda text, doc: json.dumps(_set(doc, ("format_version",), 2)), ["format_version", "version 1", "says 2"]),
+    "future version": (lambda text, doc: json.dumps(_set(doc, ("format_version",), 3)), ["format_version", "versions 1, 2", "says 3"]),
     "no version": (lambda text, doc: json.dumps({"automata": {}}), ["format_version", "has no format_version"]),
     "boolean version": (lambda text, doc: json.dumps(_set(doc, ("format_version",), True)), ["format_version", "says True"]),
     "float version": (lambda text, doc: json.dumps(_set(doc, ("format_version",), 1.0)), ["format_version", "says 1.0"]),
     "unknown top key": (lambda text, doc: json.dumps({**doc, "extra": 1}), ["unknown top-level keys ['extra']"]),
-    "duplicate key": (lambda text, doc: text.replace('"format_version": 1', '"format_version": 1, "format_version": 1'),
+    "duplicate key": (lambda text, doc: text.replace('"format_version": 2', '"format_version": 2, "format_version": 2'),
                       ["duplicate key 'format_version'"]),
     "duplicate feature": (lambda text, doc: json.dumps(_set(doc, (*A, "features", 1), doc["automata"]["approach"]["features"][0])),
                           ["automata.approach", "unique"]),
@@ -284,14 +384,26 @@ BAD = {
                        ["recursion refused", "approach -> approach"]),
     "wrong feature kind": (lambda text, doc: json.dumps(_set(doc, (*A, "features", 0, "kind"), "ordinal")),
                            ["automata.approach", "features[0]", "kind must be one of"]),
-    "reserved state": (lambda text, doc: json.dumps(_set(doc, (*A, "states", "start"), {"behavior": {"atomic": "idle"}})),
+    "reserved state": (lambda text, doc: json.dumps(_set(doc, (*A, "states", "start"), {"behavior": {"atomic": "idle"}, "bindings": {}})),
                        ["automata.approach", "reserved"]),
-    "unknown binding": (lambda text, doc: json.dumps(_set(doc, ("automata", "fetch", "states", "go", "bindings"), {"speed": "fast"})),
+    "unknown binding": (lambda text, doc: json.dumps(_set(doc, ("automata", "fetch", "states", "go", "bindings"), {"thing": "$obj", "speed": "fast"})),
                         ["automata.fetch", "unknown parameter 'speed'"]),
     "feature bound to a missing parameter": (
         lambda text, doc: json.dumps(_set(_set(_set(doc, (*A, "features", 4, "bindings"), {"to": "$nope"}),
                                                (*A, "examples"), []), (*A, "trees"), None)),
         ["automata.approach", "feature 'distance_to' binds 'to' to '$nope', not a parameter"]),
+    "unbound state parameter": (lambda text, doc: json.dumps(_set(doc, ("automata", "fetch", "states", "go", "bindings"), {})),
+                                ["automata.fetch", "states.go.bindings", "behaviour 'approach' has the parameters ['thing'], not bound"]),
+    "unbound feature parameter": (lambda text, doc: json.dumps(_set(doc, (*A, "features", 4, "bindings"), {})),
+                                  ["automata.approach", "features[4].bindings", "feature 'distance_to' has the parameters ['to']"]),
+    "state without bindings": (lambda text, doc: json.dumps(_set(doc, (*A, "states", "walk"), {"behavior": {"atomic": "walk_forward"}})),
+                               ["automata.approach", "states.walk.bindings: missing"]),
+    "no world": (lambda text, doc: json.dumps({**doc, "automata": {k: {f: v for f, v in e.items() if f != "world"} for k, e in doc["automata"].items()}}),
+                 ["automata.approach", "world: missing"]),
+    "world not an id": (lambda text, doc: json.dumps(_set(doc, (*A, "world"), {"id": "toy", "params": {}})),
+                        ["automata.approach", "world.id", "'toy'"]),
+    "world parameter": (lambda text, doc: json.dumps(_set(doc, (*A, "world"), {"id": "hfa/Toy-v0", "params": {"drift": [1]}})),
+                        ["automata.approach", "world.params.drift", "[1]"]),
     "learner key": (lambda text, doc: json.dumps(_set(doc, (*A, "learner", "depth"), 3)), ["automata.approach", "learner"]),
     "absurd depth": (lambda text, doc: json.dumps(_set(doc, (*A, "learner", "max_depth"), 10**6)), ["automata.approach", "max_depth"]),
     "example state": (lambda text, doc: json.dumps(_set(doc, (*A, "examples", 0, "next"), "fly")),
@@ -343,7 +455,7 @@ def test_a_deep_shared_hierarchy_is_validated_without_rebuilding_shared_parts(tm
     for i in range(1, 40):
         automata[f"level{i}"] = {"states": {s: {"behavior": {"automaton": f"level{i - 1}"}} for s in ("one", "two")}}
     path = tmp_path / "deep.json"
-    path.write_text(json.dumps({"format_version": 1, "automata": automata}))
+    path.write_text(json.dumps(current(automata)))
     assert len(Library(path).names()) == 40
     top = Library(path).load("level39")
     assert isinstance(top.states["one"].behavior, Automaton)
@@ -403,6 +515,7 @@ def _loads_fully_or_refuses(path, text):
             auto.transition(e.state, e.features)
 
 
+@pytest.mark.filterwarnings("ignore::hfa.errors.FormatMigrated")  # a mutation may make it version 1
 @settings(max_examples=300, deadline=None, derandomize=True, database=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(data=st.data())
@@ -460,7 +573,7 @@ def test_property_library_graphs_with_a_cycle_are_always_refused(data):
         states = {f"to{j}": {"behavior": {"automaton": f"a{j}"}} for (k, j) in sorted(edges) if k == i}
         automata[f"a{i}"] = {"states": states or {"walk": {"behavior": {"atomic": "walk_forward"}}}}
     with pytest.raises(LibraryError, match=r"recursion refused, cycle (a\d+)( -> a\d+)* -> \1$"):
-        parse(json.dumps({"format_version": 1, "automata": automata}), "graph.json")
+        parse(json.dumps(current(automata)), "graph.json")
 
 
 # -- lost updates (issue 14, item 1) ---------------------------------------------------------
@@ -535,7 +648,7 @@ def layered(n_automata, width=50, uses=3):
             below = [f"a{(layer - 1) * width + (i + k) % width}" for k in range(uses)]
         states = {f"s{k}": {"behavior": {"automaton": b}} for k, b in enumerate(below)} or {"walk": {"behavior": {"atomic": "walk_forward"}}}
         automata[f"a{i}"] = {"states": states, "features": [{"name": "x", "kind": "continuous"}]}
-    return {"format_version": 1, "automata": automata}
+    return current(automata)
 
 
 def test_validating_a_thousand_automata_takes_under_a_second(tmp_path):
@@ -551,7 +664,7 @@ def test_a_chain_deeper_than_the_limit_is_refused_without_recursion_error(tmp_pa
     automata = {f"a{i}": {"states": {"s": {"behavior": {"automaton": f"a{i + 1}"}}}} for i in range(999)}
     automata["a999"] = {"states": {"walk": {"behavior": {"atomic": "walk_forward"}}}}
     path = tmp_path / "chain.json"
-    path.write_text(json.dumps({"format_version": 1, "automata": automata}))
+    path.write_text(json.dumps(current(automata)))
     with pytest.raises(LibraryError, match=f"nested .* deep; at most {MAX_DEPTH} levels"):
         Library(path).names()
 
@@ -562,7 +675,7 @@ def test_a_chain_at_the_depth_limit_loads_and_runs(tmp_path):
                 for i in range(MAX_DEPTH - 1)}
     automata[f"a{MAX_DEPTH - 1}"] = {"states": {"walk": {"behavior": {"atomic": "walk_forward"}}}}
     path = tmp_path / "chain.json"
-    path.write_text(json.dumps({"format_version": 1, "automata": automata}))
+    path.write_text(json.dumps(current(automata)))
     top = Library(path).load("a0")
     world = ScriptedWorld()
     top.start(world)
@@ -612,7 +725,7 @@ def test_a_folder_empty_or_nul_path_is_refused_with_library_error(tmp_path):
 def test_a_refusal_cuts_a_huge_value(tmp_path):
     path = tmp_path / "lib.json"
     name = "x" * 5_000_000
-    path.write_text(json.dumps({"format_version": 1, "automata": {"a": {"states": {"s": {"behavior": {"atomic": name}}}}}}))
+    path.write_text(json.dumps(current({"a": {"states": {"s": {"behavior": {"atomic": name}}}}})))
     with pytest.raises(LibraryError) as info:
         Library(path).names()
     assert len(str(info.value)) < 1000 and "5000000 characters" in str(info.value)

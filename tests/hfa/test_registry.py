@@ -63,7 +63,25 @@ def test_bad_registrations_are_refused():
         Param("n", "number")
     with pytest.raises(RegistryError, match="only numbers have bounds"):
         Param("name", "str", low=0)
+    with pytest.raises(RegistryError, match="noise must be '', 'sensor' or 'body', got 'camera'"):
+        Param("sd", "float", 0.0, noise="camera")
+    with pytest.raises(RegistryError, match="evaluation.sd: .* is outside"):
+        register("tests/Bad-v0", "hfa.toy:ToyWorld", params=(Param("sd", "float", 0.0, 0.0, 1.0, noise="sensor"),), evaluation={"sd": 5.0})
+    with pytest.raises(RegistryError, match="world tests/Bad-v0: demonstrators must be 'module:callable', got 'hfa.toy'"):
+        register("tests/Bad-v0", "hfa.toy:ToyWorld", demonstrators="hfa.toy")
+    with pytest.raises(RegistryError, match="world tests/Bad-v0: oracle must be 'module:callable', got 3"):
+        register("tests/Bad-v0", "hfa.toy:ToyWorld", oracle=3)
     assert "tests/Bad-v0" not in registry.registry()
+
+
+def test_a_registration_says_which_parameters_make_trials_differ():
+    spec = register("tests/Quiet-v0", ToyWorld, seeded=False, evaluation={"forward_m_s": 0.1}, params=(
+        Param("forward_m_s", "float", 0.08, 0.0, 1.0), Param("drift_deg_s", "float", 0.0, 0.0, 90.0, noise="body"),
+        Param("turn_deg_s", "float", 0.0, 0.0, 90.0, noise="sensor")))
+    assert spec.identical_trials({}) and spec.identical_trials({"turn_deg_s": 3.0}, sees=False)
+    assert not spec.identical_trials({"turn_deg_s": 3.0}) and not spec.identical_trials({"drift_deg_s": 1.0}, sees=False)
+    assert not registry.spec("hfa/Toy-v0").identical_trials({})  # seeded: the seed draws the drift
+    assert spec.evaluation == {"forward_m_s": 0.1}
 
 
 def test_a_world_registered_from_outside_is_made_with_its_parameters():
@@ -80,6 +98,8 @@ def test_hfa_worlds_lists_features_targets_behaviours_and_starts(capsys):
     assert {"name": "facing", "kind": "categorical", "values": [False, True], "parameters": ["target"]} in door["features"]
     assert {"pickup", "toggle", "forward"} <= set(door["behaviors"]) and set(door["starts"]) == {"key", "door", "goal"}
     assert listed["hfa/Toy-v0"]["starts"]["1"] == [-1.4, 0.0, -0.35]
+    assert listed["hfa/Toy-v0"]["demonstrators"] == ["stop_when_big"] and listed["hfa/Toy-v0"]["oracle"] is None
+    assert listed["humanoid/BallField-v1"]["oracle"] == "humanoid.oracle:BallServoOracle" and door["demonstrators"] == []
     assert main(["worlds", "hfa/Toy-v0"]) == 0
     out = capsys.readouterr().out
     assert "tick_s=0.1 (float in [0.001, 1.0])" in out and "behaviors: idle, walk_forward" in out

@@ -5,7 +5,7 @@ import time
 import numpy as np
 import pytest
 
-from hfa.runner import run_trials
+from hfa.runner import SchedulerUnreachable, on_cluster, run_trials
 
 
 def draw(seed, *, n=3, slow_first=False):
@@ -43,3 +43,18 @@ def test_trials_run_on_a_dask_cluster_given_its_scheduler_address():
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
         results = run_trials(draw, 4, seed=3, scheduler=cluster.scheduler_address, progress=False)
     assert results == [draw(s) for s in range(3, 7)]
+
+
+def test_an_unreachable_scheduler_is_one_clear_error():
+    pytest.importorskip("dask.distributed")
+    with pytest.raises(SchedulerUnreachable, match="no Dask scheduler answered at 'tcp://127.0.0.1:9'"):
+        with on_cluster("tcp://127.0.0.1:9", timeout_s=1):
+            pass
+
+
+def test_trials_inside_a_cluster_block_share_its_scheduler():
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        with on_cluster(cluster.scheduler_address):
+            assert run_trials(draw, 3, seed=1, n_jobs=1, progress=False) == [draw(s) for s in range(1, 4)]
+            assert distributed.get_client().scheduler.address == cluster.scheduler_address

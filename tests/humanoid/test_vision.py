@@ -5,8 +5,9 @@ import pybullet as p
 import pytest
 
 from hfa.features import check_vector
-from humanoid.camera import Window, project, render, stereo_head_poses
-from humanoid.field import START_POSES, build_field
+from humanoid.blobs import largest_orange_blob
+from humanoid.camera import Window, project, render, sphere_may_be_seen, stereo_head_poses
+from humanoid.field import BALL_RADIUS_M, START_POSES, build_field
 from humanoid.vision import NOT_VISIBLE_X_PX, StereoVision
 
 EYE_M = 0.36
@@ -135,3 +136,41 @@ def test_leaving_the_ground_unrendered_finds_the_same_blobs(field, distance_m, o
     shown = render(field.client_id, poses["left"], window)
     assert not np.array_equal(bare, shown)  # the ground really was left out, and is back
     assert [StereoVision(windowed=False).sense(field.client_id, poses) for _ in range(2)] == hidden
+
+
+def test_a_frame_that_shows_orange_is_never_culled(field):
+    rng = np.random.default_rng(1)
+    ball = (field.ball_position_m, BALL_RADIUS_M)
+    culled = shown = 0
+    with field.ground_unrendered():
+        for _ in range(300):
+            distance_m, offset_rad = rng.uniform(0.15, 3.0), rng.uniform(-1.4, 1.4)
+            pose = _head_looking(distance_m, rng.uniform(0, 2 * math.pi), offset_rad)["left"]
+            u0, v0 = rng.uniform(0, 560), rng.uniform(0, 400)
+            side = rng.uniform(40, min(640 - u0, 480 - v0))
+            for window in (Window.full(96), Window(u0, v0, u0 + side, v0 + side, 48, 48)):
+                orange = largest_orange_blob(render(field.client_id, pose, window)) is not None
+                may_be_seen = sphere_may_be_seen(*ball, pose, window)
+                assert may_be_seen or not orange, (distance_m, offset_rad, window)
+                culled += not may_be_seen
+                shown += orange
+    assert culled > 100 and shown > 100  # both kinds of frame were tried
+
+
+def test_culling_renders_fewer_frames_for_the_same_sightings(field):
+    ball = (field.ball_position_m, BALL_RADIUS_M)
+    culling, rendering = StereoVision(), StereoVision()
+    n_culled = 0
+    for k in range(40):  # the head turns once round, 1.4 m from the ball: in view, out, and back in
+        poses = _head_looking(1.4, 0.3, 0.16 * k)
+        a, b = culling.sense(field.client_id, poses, orange_sphere=ball), rendering.sense(field.client_id, poses)
+        assert (a.camera, a.blob) == (b.camera, b.blob)
+        n_culled += b.n_frames - a.n_frames
+    assert n_culled >= 20
+
+
+def test_noise_turns_culling_off(field):
+    ball = (field.ball_position_m, BALL_RADIUS_M)
+    poses = stereo_head_poses(*START_POSES[2], height_m=EYE_M)  # the ball behind the head
+    assert StereoVision().sense(field.client_id, poses, orange_sphere=ball).n_frames == 0
+    assert StereoVision(noise_sd=5.0).sense(field.client_id, poses, orange_sphere=ball).n_frames == 2

@@ -35,3 +35,9 @@ def test_a_missing_format_version_is_named_not_shown_as_none(tmp_path):
 def test_the_readme_shows_library_show_with_its_name_argument():
     readme = (ROOT / "README.md").read_text()
     assert "hfa library show PATH NAME" in readme and "show\\|validate PATH`" not in readme
+
+
+def test_panel_refuses_an_unknown_world_id_listing_the_known_ones(tmp_path):
+    run = _hfa("panel", "--world", "nope/X-v0", "--library", "lib.json", cwd=tmp_path)
+    assert run.returncode == 2 and not (tmp_path / "lib.json").exists()
+    assert run.stderr.startswith("hfa panel: unknown world id 'nope/X-v0'; known: [") and "'hfa/DoorKey-v0'" in run.stderr

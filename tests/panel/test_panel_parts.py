@@ -22,7 +22,6 @@ from teleop.errors import SessionError
 from teleop.panel import Panel
 from teleop.panel_diagram import diagram_svg, tree_markdown
 from teleop.panel_library import LibraryOps, add_state, parse_states
-from teleop.panel_views import draw_box
 
 
 def test_parse_states_reads_atomic_and_library_behaviours():
@@ -46,15 +45,6 @@ def test_diagram_marks_active_state_counts_examples_and_shows_leaf_probabilities
     assert '<g class="hfa-state" data-state="left">' in svg and "2 ex" in svg  # (left->left default, left->forwardR)
     assert "0.75" in svg and "0.25" in svg
     assert "no classifiers yet" in diagram_svg(("start", "a"), "start", [], {}, "training")
-
-
-def test_draw_box_scales_native_pixels_and_stays_inside_the_image():
-    image = np.zeros((120, 160, 3), np.uint8)
-    out = draw_box(image, (40, 40, 120, 100), scale=0.25)  # native 640x480 -> 160x120
-    assert (out[10, 10:30] == (255, 0, 255)).all() and (out[24, 10:30] == (255, 0, 255)).all()
-    assert (out[15, 15] == 0).all() and (image == 0).all()
-    clipped = draw_box(image, (600, 400, 700, 500), scale=0.25)
-    assert clipped.shape == image.shape and clipped.any()
 
 
 def _ops(path: Path) -> LibraryOps:
@@ -123,7 +113,7 @@ def _run_until(panel, done, timeout_s: float = 30.0) -> None:
 def test_panel_loop_saves_loads_to_test_blames_and_deletes_through_the_queue(tmp_path):
     server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
     try:
-        panel = Panel(server, ToyWorld(), {"kind": "toy", "params": {}}, library=tmp_path / "lib.json", journal=tmp_path / "j.jsonl")
+        panel = Panel(server, ToyWorld(), {"id": "hfa/Toy-v0", "params": {}}, library=tmp_path / "lib.json", journal=tmp_path / "j.jsonl")
         cmd = panel.commands
         c = panel.controls
         panel.enqueue("direct", state="left")
@@ -151,7 +141,7 @@ def test_panel_loop_saves_loads_to_test_blames_and_deletes_through_the_queue(tmp
 def test_the_loop_survives_an_error_in_a_tick_logs_it_and_shows_it(tmp_path, capsys):
     server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
     try:
-        panel = Panel(server, ToyWorld(), {"kind": "toy", "params": {}}, library=tmp_path / "lib.json", journal=tmp_path / "j.jsonl")
+        panel = Panel(server, ToyWorld(), {"id": "hfa/Toy-v0", "params": {}}, library=tmp_path / "lib.json", journal=tmp_path / "j.jsonl")
         session = panel.commands.session
         session.step = lambda n=1: 1 / 0  # a bug in a tick, as speed 0 was
         _run_until(panel, lambda: panel.commands.paused)
@@ -171,7 +161,7 @@ def test_the_panel_plays_a_recorded_demonstration_to_the_same_examples(tmp_path)
     from teleop.events import examples_digest
     from teleop.session import Session
 
-    spec = {"kind": "toy", "params": {}}
+    spec = {"id": "hfa/Toy-v0", "params": {}}
     with Session(ToyWorld(), name="ball_servo", states={"left": "turn_left", "forwardL": "walk_forward"},
                  features=["ball_x", "ball_visible"], start=1, world_spec=spec) as recorded:
         recorded.step(5)
@@ -201,3 +191,22 @@ def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
+
+
+def test_a_view_that_fails_to_refresh_shows_the_error_and_the_episode_runs_on(tmp_path, capsys):
+    """Problem 2's cause: viser 1.1 raised (``RuntimeError: deque mutated during iteration``) from a camera move
+    made off its event loop, and the loop paused the clock for it, so the episode never reached the ball."""
+    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    try:
+        panel = Panel(server, ToyWorld(), {"id": "hfa/Toy-v0", "params": {}}, library=tmp_path / "lib.json", journal=tmp_path / "j.jsonl")
+        session = panel.commands.session
+
+        def fails() -> None:
+            raise RuntimeError("deque mutated during iteration")
+
+        panel.scene.update = fails
+        _run_until(panel, lambda: session.tick > 20)
+        assert not panel.commands.paused and "a view failed to refresh (the clock runs on)" in panel.controls.sim_note.content
+        assert "deque mutated" in capsys.readouterr().err
+    finally:
+        server.stop()

@@ -1,4 +1,4 @@
-"""Shared fixtures of the teleop tests, and the ``humanoid`` marker for the slow simulator tests."""
+"""Shared fixtures of the teleop tests."""
 
 import pytest
 
@@ -7,10 +7,6 @@ from teleop.session import Session
 from teleop.worlds import make_world
 
 TOY = {"kind": "toy", "params": {}}
-
-
-def pytest_configure(config):
-    config.addinivalue_line("markers", "humanoid: runs the simulated humanoid (slow); select with -m humanoid, one module per chunk")
 
 
 @pytest.fixture

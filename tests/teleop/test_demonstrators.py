@@ -1,6 +1,7 @@
-"""Scripted demonstrators: the expert's delay, the novice's seeded mistakes, the stop rule."""
+"""Scripted demonstrators: the expert's delay, the novice's seeded mistakes (the stop rule is the
+world's own: tests/humanoid/test_teachers.py)."""
 
-from teleop.demonstrators import ExpertDemonstrator, NoviceDemonstrator, StopWhenBigDemonstrator, ball_size_at
+from teleop.demonstrators import ExpertDemonstrator, NoviceDemonstrator
 from teleop.script import Episode, run
 
 
@@ -39,11 +40,32 @@ def test_the_novice_is_seeded_and_errs_as_told(library):
     assert len(wrong) > len(expert)  # wrong buttons are pressed and then put right
 
 
-def test_stop_when_big_uses_the_ball_size_with_hysteresis():
-    d = StopWhenBigDemonstrator(stop_size_px=ball_size_at(0.27))
-    near, far = ball_size_at(0.25), ball_size_at(0.5)
-    assert d.choose("approach", {"ball_size": near, "ball_visible": True}) == "stop"
-    assert d.choose("approach", {"ball_size": far, "ball_visible": True}) == "approach"
-    assert d.choose("stop", {"ball_size": ball_size_at(0.29), "ball_visible": True}) == "stop"
-    assert d.choose("stop", {"ball_size": 0.0, "ball_visible": False}) == "approach"
-    assert ball_size_at(0.5) * 4 == ball_size_at(0.25)
+def test_a_simulated_novice_follows_its_profile(library):
+    import pytest
+
+    from conftest import TOY
+    from teleop.demonstrators import SimulatedNovice, SkillProfile
+    from teleop.recording import BALL_SERVO_FEATURES, BALL_SERVO_STATES
+    from teleop.session import Session
+    from teleop.worlds import make_world
+
+    def fresh():
+        return Session(make_world(TOY), name="n", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES, library=library, seed=1, start=1)
+
+    expert = _examples(fresh(), ExpertDemonstrator(reaction_s=0.6))
+    assert _examples(fresh(), SimulatedNovice(SkillProfile("exact", reaction_median_s=0.6))) == expert
+    shaky = SkillProfile("shaky", reaction_median_s=0.6, reaction_sigma=0.5, late_rate=0.2, wrong_rate=0.2)
+    a = _examples(fresh(), SimulatedNovice(shaky, seed=3))
+    assert a == _examples(fresh(), SimulatedNovice(shaky, seed=3)) and a != _examples(fresh(), SimulatedNovice(shaky, seed=4))
+    # An overshooting turn goes on until the ball is past the centre by overshoot_px, then walks.
+    over = SimulatedNovice(SkillProfile("over", overshoot_px=80.0))
+    assert over.choose("left", {"ball_visible": True, "ball_x": 320.0 + 50}) == "left"
+    assert over.choose("left", {"ball_visible": True, "ball_x": 320.0 + 90}) == "forwardR"
+    assert over.choose("right", {"ball_visible": True, "ball_x": 320.0 - 90}) == "forwardL"
+    assert SimulatedNovice(SkillProfile("plain")).choose("left", {"ball_visible": True, "ball_x": 320.0 + 50}) == "forwardR"
+    for bad, match in ((dict(late_rate=1.5), "late_rate must be a probability"), (dict(late_rate=0.6, wrong_rate=0.6), "at most 1"),
+                       (dict(overshoot_px=-1.0), "overshoot_px"), (dict(reaction_median_s=9.0), "reaction_s")):
+        with pytest.raises(ValueError, match=match):
+            SkillProfile("bad", **bad)
+    with pytest.raises(TypeError, match="SkillProfile"):
+        SimulatedNovice({"name": "dict"})

@@ -50,6 +50,15 @@ def test_eval_takes_the_world_from_a_demonstration_and_poses_as_numbers(trained,
     assert list(figures["per_start"]) == ["-1.4,0,-0.35"]
 
 
+def test_eval_without_a_world_runs_in_the_one_the_library_entry_names(trained, capsys):
+    from hfa.cli import main
+    from hfa.library import Library
+
+    assert Library(trained).entry("ball_servo")["world"] == {"id": "hfa/Toy-v0", "params": {}}
+    assert main(["eval", "ball_servo", "--library", str(trained), "--starts", "1", "--trials", "1", "--jobs", "1", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["world"] == {"id": "hfa/Toy-v0", "params": {}}
+
+
 def test_bad_starts_and_names_fail_with_one_line(trained, capsys):
     from hfa.cli import main
 

@@ -11,7 +11,7 @@ from teleop.journal import Journal, resume
 from teleop.session import choices
 from teleop.clock import RealtimeClock
 from teleop.demonstrators import ExpertDemonstrator
-from teleop.recording import BALL_SERVO_FEATURES
+from teleop.recording import BALL_SERVO_FEATURES, BALL_SERVO_STATES
 from teleop.script import Episode, run
 from teleop.worlds import make_world
 
@@ -201,3 +201,25 @@ def test_a_gui_thread_can_direct_while_the_realtime_clock_ticks(session):
     ticks = session.tick
     threading.Event().wait(0.02)
     assert session.tick == ticks  # stopped means stopped
+
+
+def test_a_session_compensating_a_reaction_time_stores_what_the_person_saw_and_replays_it(library, tmp_path):
+    world = make_world(TOY)
+    s = Session(world, name="servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES, library=library, seed=1, start=1,
+                world_spec=TOY, reaction_s=0.5)
+    journal = tmp_path / "servo.jsonl"
+    s.subscribe(Journal(journal), past=True)
+    s.direct("forwardL")
+    s.step(20)
+    seen, now = s.observation(round(0.5 / world.tick_s)), world.observe()
+    added = s.direct("left")
+    assert seen["ball_x"] != now["ball_x"]  # the robot walked on while the person reacted
+    # the transition where the person decided, the default where the new behaviour began
+    assert [e.features["ball_x"] for e in added] == [seen["ball_x"], now["ball_x"]] and added[0].state == "forwardL"
+    assert s.records[0]["reaction_s"] == 0.5
+    again, _ = resume(journal, world=make_world(TOY), library=library)
+    assert again.automaton.examples.to_list() == s.automaton.examples.to_list()
+    again.close()
+    s.close()
+    with pytest.raises(SessionError, match=r"reaction_s: must be a number of seconds in \[0, 5\], got 9"):
+        Session(make_world(TOY), name="servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES, reaction_s=9)

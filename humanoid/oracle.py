@@ -1,0 +1,75 @@
+"""PRIVILEGED: the ground-truth ball-servo controller, the yardstick of learned behaviours.
+
+:class:`BallServoOracle` drives the same gait with the same three commands as a learned
+automaton (turn left, turn right, walk forward), but decides from ground truth: the robot's pose
+and the ball's position, read from the simulation, not from the cameras. It turns on the spot
+until the ball is within ``aim_within_rad`` of straight ahead, then walks, and turns again only
+when the bearing drifts beyond ``turn_beyond_rad``. Its time to reach the ball is what this gait
+can do from a start pose; an evaluation reports a learned automaton's median time as a ratio to
+it (``median_time_ratio_to_oracle``). No learned behaviour can see what it sees, so it is marked
+privileged wherever it appears: its class attribute, evaluation results, and documents.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+from hfa.behaviors.base import Behavior
+from hfa.world import Motion
+
+if TYPE_CHECKING:
+    from humanoid.world import HumanoidWorld
+
+TURN_BEYOND_RAD = math.radians(12.0)
+AIM_WITHIN_RAD = math.radians(4.0)
+"""Chosen by ``hfa``-free search from poses 1-3 (docs/studies.md): the fastest pair of a small grid."""
+
+
+def bearing_to_ball_rad(world: "HumanoidWorld") -> float:
+    """PRIVILEGED: the ball's bearing from the robot's heading, in (-pi, pi], positive to the left."""
+    x, y, heading = world.robot.base_pose()
+    bx, by, _ = world.field.ball_position_m
+    angle = math.atan2(by - y, bx - x) - heading
+    return math.atan2(math.sin(angle), math.cos(angle))
+
+
+class BallServoOracle(Behavior):
+    """PRIVILEGED ground-truth ball servoing for :class:`humanoid.world.HumanoidWorld`.
+
+    Args:
+        turn_beyond_rad: While walking, turn when the ball's bearing exceeds this.
+        aim_within_rad: While turning, walk again once the bearing is within this.
+    """
+
+    name = "ball_servo_oracle"
+    privileged = True
+    """It reads ground truth (the robot's pose, the ball's position), which no learned behaviour sees."""
+
+    def __init__(self, *, turn_beyond_rad: float = TURN_BEYOND_RAD, aim_within_rad: float = AIM_WITHIN_RAD) -> None:
+        super().__init__()
+        if not 0 < aim_within_rad <= turn_beyond_rad < math.pi:
+            raise ValueError(f"need 0 < aim_within_rad <= turn_beyond_rad < pi, got {aim_within_rad!r}, {turn_beyond_rad!r}")
+        self.turn_beyond_rad = turn_beyond_rad
+        self.aim_within_rad = aim_within_rad
+        self.motion = Motion.STOP
+
+    def choose(self, bearing_rad: float) -> Motion:
+        """The command for a bearing, given the command running now (hysteresis between the thresholds)."""
+        turning = self.motion in (Motion.LEFT, Motion.RIGHT)
+        limit = self.aim_within_rad if turning or self.motion == Motion.STOP else self.turn_beyond_rad
+        if abs(bearing_rad) <= limit:
+            return Motion.FORWARD
+        return Motion.LEFT if bearing_rad > 0 else Motion.RIGHT
+
+    def on_start(self, world: "HumanoidWorld") -> None:
+        self.motion = Motion.STOP
+        self.on_pulse(world)
+
+    def on_pulse(self, world: "HumanoidWorld") -> None:
+        self.motion = self.choose(bearing_to_ball_rad(world))
+        world.body.locomote(self.motion)
+
+    def on_stop(self, world: "HumanoidWorld") -> None:
+        self.motion = Motion.STOP
+        world.body.locomote(Motion.STOP)
