@@ -38,6 +38,22 @@ def test_sessions_take_bindings_and_refuse_unknown_targets_naming_them(tmp_path)
     assert again.automaton.parameters == ("target",) and again.trainer.bindings == {"target": "key"}
 
 
+
+def test_a_parameterised_automaton_is_reopened_with_its_parameters_and_new_bindings(tmp_path):
+    go_to = {"name": "facing", "kind": "categorical", "values": [False, True], "parameters": ["target"], "bindings": {"target": "$target"}}
+    lib = tmp_path / "lib.json"
+    s = Session(make_world(WORLD), name="go_to", states={"left": "left", "forward": "forward"}, features=[go_to],
+                parameters=["target"], bindings={"target": "key"}, library=lib, world_spec=WORLD)
+    s.direct("left")
+    s.step(2)
+    s.direct("forward")
+    s.save()
+    again = Session.reopen(make_world(WORLD), library=lib, name="go_to", bindings={"target": "door"}, world_spec=WORLD)
+    assert again.automaton.parameters == ("target",) and again.trainer.bindings == {"target": "door"}
+    assert len(again.automaton.examples) == 4
+    with pytest.raises(SessionError, match=r"target='ball' is not a target"):
+        Session.reopen(make_world(WORLD), library=lib, name="go_to", bindings={"target": "ball"}, world_spec=WORLD)
+
 def test_bad_bindings_in_a_demonstration_are_refused_naming_the_field(tmp_path):
     doc = json.loads(DEMO.read_text())
     doc["phases"][1]["states"]["go_key"]["bindings"] = {"target": 3}
