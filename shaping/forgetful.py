@@ -30,10 +30,11 @@ from typing import Any, Mapping
 
 from hfa.behaviors.base import Behavior
 from hfa.features import Feature, boolean, categorical
-from hfa.world import Motion
+from hfa.registry import Param
+from hfa.world import Motion, Shape
 from shaping import autonomouse as am
 from shaping.autonomouse import AutonoMouse, Pose
-from shaping.worlds import AutonoMouseWorld, Sensor
+from shaping.worlds import SCENE_M_PER_PX, AutonoMouseWorld, Sensor
 
 OBJECTS_XY = {"A": (170.0, 240.0), "B": (470.0, 240.0)}
 """A and B, 300 px = 100 forward steps apart (L608), mid-arena."""
@@ -42,6 +43,13 @@ SIGNAL_RADIUS_PX = 45.0
 SIGNAL_RATE = 1.0 / 50.0
 """External signals: chance per cycle (geometric intervals, mean 50 cycles, L679)."""
 TRANSITIONS = ("external", "result")
+PARAMS = (
+    Param("transitions", "str", "external", choices=TRANSITIONS,
+          doc="'external': signals at random; 'result': a signal on reaching the object the task needs next"),
+    Param("signal_rate", "float", SIGNAL_RATE, 0.0001, 1.0, doc="external signals: chance per cycle"),
+)
+"""The parameters of shaping/Forgetful-v0 and shaping/Rail-v0 with their ranges, checked by the
+registry and the constructor."""
 _POSITION = tuple(am.POSITION_NAMES.values())
 
 
@@ -66,7 +74,7 @@ class ForgetfulWorld(AutonoMouseWorld):
 
     Args:
         transitions: ``"external"`` or ``"result"`` (module docstring).
-        signal_rate: Chance per cycle of an external signal. In (0, 1].
+        signal_rate: Chance per cycle of an external signal, in [0.0001, 1].
 
     Attributes:
         signal: Whether the transition signal sounded during the last tick (what the microphone
@@ -77,12 +85,11 @@ class ForgetfulWorld(AutonoMouseWorld):
     SENSORS = (Sensor("a_position", 2, "eyes2"), Sensor("b_position", 2, "eyes2"), Sensor("microphone", 1, "flag"))
 
     def __init__(self, *, transitions: str = "external", signal_rate: float = SIGNAL_RATE) -> None:
-        if transitions not in TRANSITIONS:
-            raise ValueError(f"{type(self).__name__}: transitions={transitions!r} must be one of {TRANSITIONS}")
-        if isinstance(signal_rate, bool) or not isinstance(signal_rate, (int, float)) or not 0 < signal_rate <= 1:
-            raise ValueError(f"{type(self).__name__}: signal_rate={signal_rate!r} must be a number in (0, 1]")
+        given = {"transitions": transitions, "signal_rate": signal_rate}
+        for param in PARAMS:  # the ranges the registry declares, so a world built directly is held to them too
+            given[param.name] = param.check(given[param.name])
         self.transitions = transitions
-        self.signal_rate = float(signal_rate)
+        self.signal_rate = given["signal_rate"]
         super().__init__()
 
     # ------------------------------------------------------------------ hfa world interface
@@ -147,6 +154,14 @@ class ForgetfulWorld(AutonoMouseWorld):
     def geometry(self, pose: Pose | None = None) -> Scene:
         return Scene(pose or self.body.pose, OBJECTS_XY)
 
+    def scene(self) -> tuple[Shape, ...]:
+        """The arena, the mouse, A (orange) and B (green) with their signal areas (for people only)."""
+        k, shapes = SCENE_M_PER_PX, self._arena_scene()
+        for name, (x, y), rgba in (("A", OBJECTS_XY["A"], (0.95, 0.55, 0.1, 1.0)), ("B", OBJECTS_XY["B"], (0.2, 0.7, 0.3, 1.0))):
+            shapes += [Shape(f"signal area {name}", "cylinder", (SIGNAL_RADIUS_PX * k, 0.004), (x * k, y * k, 0.003), rgba=(*rgba[:3], 0.3)),
+                       Shape(name, "sphere", (0.08,), (x * k, y * k, 0.08), rgba=rgba)]
+        return tuple(shapes)
+
 
 class BackUp(Behavior):
     """Both wheels one step back (motor code 0000, Fig. 4.2): an atomic behaviour of AutonoMouse
@@ -195,10 +210,10 @@ class RailWorld(ForgetfulWorld):
         self.reset(seed=0)
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None) -> None:
-        """A seeded start at a random point of the rail; ``options["pose"] = (x, y, heading)`` is
-        projected onto the rail."""
+        """A seeded start at a random point of the rail; ``options["start"] = (x, y, heading)`` (or
+        ``"pose"``, the older name) is projected onto the rail."""
         options = dict(options or {})
-        pose = options.pop("pose", None)
+        pose = options.pop("start", options.pop("pose", None))
         super().reset(seed=seed, options=options)
         if pose is not None:
             x = float(pose[0])

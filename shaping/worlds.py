@@ -171,17 +171,7 @@ class AutonoMouseWorld(World, Views):
     def scene(self) -> tuple[Shape, ...]:
         """The arena from the trainer's geometry (for people only): floor, walls, the mouse, light, lair, food, predator."""
         g, k = self.geometry(), SCENE_M_PER_PX
-        w, h = am.ARENA_WIDTH_PX * k, am.ARENA_HEIGHT_PX * k
-        shapes = [Shape("floor", "box", (w, h, 0.002), (w / 2, h / 2, 0.0), rgba=(0.85, 0.85, 0.8, 1.0))]
-        for (x0, y0), (x1, y1) in self.OBSTACLES:
-            length = math.hypot(x1 - x0, y1 - y0) * k
-            shapes.append(Shape("wall", "box", (length, 0.04, 0.2), ((x0 + x1) / 2 * k, (y0 + y1) / 2 * k, 0.1),
-                                yaw=math.atan2(y1 - y0, x1 - x0), rgba=(0.35, 0.35, 0.4, 1.0)))
-        a = g.agent
-        shapes += [Shape("mouse", "box", (0.24, 0.16, 0.1), (a.x_px * k, a.y_px * k, 0.05), yaw=a.heading_rad, rgba=(0.16, 0.35, 0.9, 1.0)),
-                   Shape("nose", "box", (0.05, 0.05, 0.05), ((a.x_px + 14 * math.cos(a.heading_rad)) * k,
-                                                            (a.y_px + 14 * math.sin(a.heading_rad)) * k, 0.12),
-                         yaw=a.heading_rad, rgba=(0.1, 0.1, 0.1, 1.0))]
+        shapes = self._arena_scene()
         if g.light is not None and g.light_visible:
             shapes.append(Shape("light", "sphere", (0.08,), (g.light[0] * k, g.light[1] * k, 0.15), rgba=(1.0, 0.85, 0.1, 1.0)))
         if g.lair is not None:
@@ -191,6 +181,22 @@ class AutonoMouseWorld(World, Views):
         if g.predator is not None:
             shapes.append(Shape("predator", "box", (0.3, 0.3, 0.3), (g.predator[0] * k, g.predator[1] * k, 0.15), rgba=(0.85, 0.1, 0.1, 1.0)))
         return tuple(shapes)
+
+    def _arena_scene(self) -> list[Shape]:
+        """The floor, the walls and the mouse: what every AutonoMouse world draws before its objects."""
+        k = SCENE_M_PER_PX
+        w, h = am.ARENA_WIDTH_PX * k, am.ARENA_HEIGHT_PX * k
+        shapes = [Shape("floor", "box", (w, h, 0.002), (w / 2, h / 2, 0.0), rgba=(0.85, 0.85, 0.8, 1.0))]
+        for (x0, y0), (x1, y1) in self.OBSTACLES:
+            length = math.hypot(x1 - x0, y1 - y0) * k
+            shapes.append(Shape("wall", "box", (length, 0.04, 0.2), ((x0 + x1) / 2 * k, (y0 + y1) / 2 * k, 0.1),
+                                yaw=math.atan2(y1 - y0, x1 - x0), rgba=(0.35, 0.35, 0.4, 1.0)))
+        a = self.body.pose
+        shapes += [Shape("mouse", "box", (0.24, 0.16, 0.1), (a.x_px * k, a.y_px * k, 0.05), yaw=a.heading_rad, rgba=(0.16, 0.35, 0.9, 1.0)),
+                   Shape("nose", "box", (0.05, 0.05, 0.05), ((a.x_px + 14 * math.cos(a.heading_rad)) * k,
+                                                            (a.y_px + 14 * math.sin(a.heading_rad)) * k, 0.12),
+                         yaw=a.heading_rad, rgba=(0.1, 0.1, 0.1, 1.0))]
+        return shapes
 
     def focus(self) -> Focus:
         """The mouse, from 2.5 m behind (the arena is 6.4 m wide as drawn)."""
@@ -448,7 +454,8 @@ class SearchWorld(AutonoMouseWorld):
 
 
 def register_worlds() -> None:
-    """Entry point of the ``hfa.worlds`` group: the AutonoMouse worlds, for teaching by demonstration too."""
+    """Entry point of the ``hfa.worlds`` group: the AutonoMouse worlds (Ch. 4-5, and Ch. 6's forgetful
+    ones), for teaching by demonstration too."""
     from hfa.registry import Param, register
 
     for name, cls in (("Chase", ChaseWorld), ("ChaseEscape", ChaseEscapeWorld), ("ChaseFeedEscape", ChaseFeedEscapeWorld),
@@ -456,3 +463,8 @@ def register_worlds() -> None:
         register(f"shaping/{name}-v0", f"shaping.worlds:{cls.__name__}", doc=(cls.__doc__ or "").strip().splitlines()[0])
     register("shaping/Search-v0", "shaping.worlds:SearchWorld", doc=SearchWorld.__doc__.strip().splitlines()[0], params=(
         Param("granularity", "int", 4, choices=(2, 4, 8, 16, 32, 64, 128, 256), doc="levels of the sonar reading"),))
+    from shaping import forgetful  # imported here: it builds on this module
+
+    for name, cls, doc in (("Forgetful", "ForgetfulWorld", "The 2-D forgetful environment of Figure 6.1 (Ch. 6): reach A, then B, ..."),
+                           ("Rail", "RailWorld", "The 1-D counterpart of Figure 6.1 (Fig. 6.6): a rail from A to B")):
+        register(f"shaping/{name}-v0", f"shaping.forgetful:{cls}", doc=doc, params=forgetful.PARAMS)

@@ -11,7 +11,7 @@ from hfa.toy import ToyWorld
 from hfa.world import World
 
 SHIPPED = ("hfa/Toy-v0", "hfa/DoorKey-v0", "humanoid/BallField-v1", "shaping/Chase-v0", "shaping/ChaseEscape-v0",
-           "shaping/ChaseFeedEscape-v0", "shaping/FindHidden-v0", "shaping/Search-v0")
+           "shaping/ChaseFeedEscape-v0", "shaping/FindHidden-v0", "shaping/Search-v0", "shaping/Forgetful-v0", "shaping/Rail-v0")
 
 
 def test_installed_packages_register_their_worlds_through_entry_points():

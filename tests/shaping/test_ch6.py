@@ -6,6 +6,8 @@ import math
 import numpy as np
 import pytest
 
+from hfa import registry
+from hfa.errors import RegistryError
 from shaping import autonomouse as am
 from shaping.autonomouse import Pose
 from shaping.errors import ParameterError
@@ -16,6 +18,8 @@ from shaping.phase_trainers import (BOTH, FlexibleRP, RigidRP, agent_view, appro
                                     seen_phase)
 from shaping.state_word import StateWordController
 from shaping.worlds import Move
+from teleop.session import Session
+from teleop.worlds import make_world
 
 A, B = OBJECTS_XY["A"], OBJECTS_XY["B"]
 
@@ -84,6 +88,22 @@ def test_on_the_rail_every_move_outside_the_signal_areas_approaches_exactly_one_
         assert inside or world.stands_still(int(command)) or seen_phase(move) in ("A", "B")
         assert A[0] <= world.body.pose.x_px <= B[0] and world.body.pose.heading_rad == 0.0
 
+
+
+def test_the_chapter_6_worlds_are_registered_and_a_session_starts_where_it_is_told():
+    world = registry.make("shaping/Rail-v0", transitions="result", signal_rate=0.5)
+    assert isinstance(world, RailWorld) and world.transitions == "result" and world.signal_rate == 0.5
+    assert world.spec.to_dict() == {"id": "shaping/Rail-v0", "params": {"transitions": "result", "signal_rate": 0.5}}
+    with pytest.raises(RegistryError, match=r"params.transitions: .*'sometimes' is not one of \['external', 'result'\]"):
+        registry.make("shaping/Forgetful-v0", transitions="sometimes")
+    with pytest.raises(RegistryError, match=r"params.signal_rate: .*0.0 is outside \[0.0001, 1.0\]"):
+        registry.make("shaping/Forgetful-v0", signal_rate=0)
+    spec = {"id": "shaping/Rail-v0", "params": {}}
+    session = Session(make_world(spec), name="to_b", states={"walk": "walk_forward"}, features=["b_position"], world_spec=spec,
+                      seed=1, start=[200.0, 0.0, 1.0])
+    assert session.world.body.pose == Pose(200.0, A[1], 0.0)  # the start, projected onto the rail
+    names = {s.name for s in registry.make("shaping/Forgetful-v0").scene()}
+    assert {"mouse", "A", "B", "signal area A", "signal area B"} <= names
 
 # ---------------------------------------------------------------------- the trainers
 
