@@ -10,6 +10,7 @@ the phase it expects. A move that approaches neither shows no phase.
   R(t) compares the trainer's and the agent's phases at t (Table 6.2). With external signals the
   agent sees this as incoherent (Table 6.3, :func:`rigid_table`, :func:`agent_view`); with result-
   based signals and the reinforcement sensor it is coherent (Tables 6.4, 6.5, L668).
+  :func:`book_tables` prints them (``hfa shaping run ch6-exp1``, ``ch6-exp4`` to ``ch6-exp6``).
 - :class:`FlexibleRP` (L662-L666): after an error the trainer adapts to the agent: an agent that
   does not change behaviour at a signal is punished and the previous phase restored; one that
   changes behaviour without a signal is punished and the trainer changes phase.
@@ -151,6 +152,56 @@ def agent_view(rows: list[dict[str, Any]]) -> list[tuple]:
     """Table 6.3 / 6.5: the rows as the agent sees them, ``(agent t-1, [sensor,] signal, agent t, R)``."""
     return [(r["agent_before"], *(() if "sensor" not in r else (r["sensor"],)), r["signal"], r["agent_now"], r["reward"])
             for r in rows]
+
+
+_SHOWN = {"signal": lambda v: "ON" if v else "OFF", "reward": lambda v: "+" if v else "−", "sensor": int,
+          **{k: {"A": "α", "B": "β"}.get for k in ("trainer_before", "agent_before", "trainer_now", "agent_now")}}
+"""How a cell of :func:`rigid_table` is printed: the book's α, β, ON, OFF, + and −."""
+
+
+def _cells(row: dict[str, Any], *keys: str) -> list[Any]:
+    return [_SHOWN[k](row[k]) for k in keys]
+
+
+def book_tables(*, reinforcement_sensor: bool = False) -> dict[str, dict[str, Any]]:
+    """Tables 6.1-6.3 (or, with the sensor, 6.4-6.5) as printed tables: ``{"title", "headers",
+    "rows", "notes"}`` by table number, built from :func:`rigid_table`, so they show what
+    :class:`RigidRP` does. The agent's view marks each rule with the rules that see the same
+    situation and get the opposite sign (L631); with the sensor there are none, and the
+    error-recovery rules are marked (L673)."""
+    rows = rigid_table(reinforcement_sensor=reinforcement_sensor)
+    view = agent_view(rows)
+    clash = [", ".join(str(j + 1) for j, other_row in enumerate(view) if other_row[:-1] == seen[:-1] and other_row[-1] != seen[-1]) or "–"
+             for seen in view]
+    agent_keys = ("agent_before", *(("sensor",) if reinforcement_sensor else ()), "signal", "agent_now", "reward")
+    agent_headers = ["rule", "agent t−1", *(["sensor"] if reinforcement_sensor else []), "signal t−1", "agent t", "R(t)",
+                     "same situation, opposite sign"]
+    agent_rows = [[i + 1, *_cells(r, *agent_keys), clash[i]] for i, r in enumerate(rows)]
+    coherence = (f"{len(incoherent(view))} of the {len({v[:-1] for v in view})} situations the agent can see get both signs"
+                 + (" (L668)." if reinforcement_sensor else " (L631): it cannot learn a policy from them (L662)."))
+    if reinforcement_sensor:
+        return {
+            "6.4": {"title": "Table 6.4: rigid RP with the reinforcement sensor, the sign of R(t−1) (L668)",
+                    "headers": ["rule", "trainer t−1", "agent t−1", "sensor", "signal t−1", "trainer t", "agent t", "R(t)",
+                                "error recovery (L673)"],
+                    "rows": [[i + 1, *_cells(r, "trainer_before", "agent_before", "sensor", "signal", "trainer_now", "agent_now", "reward"),
+                              "yes" if r["sensor"] == 0 and r["reward"] else ""] for i, r in enumerate(rows)],
+                    "notes": "From RigidRP's rules (shaping/phase_trainers.py); sensor 1: the last action was rewarded."},
+            "6.5": {"title": "Table 6.5: what the agent sees with the reinforcement sensor, coherent", "headers": agent_headers,
+                    "rows": agent_rows, "notes": coherence},
+        }
+    simple = dict.fromkeys(tuple(_cells(r, "trainer_now", "agent_now", "reward")) for r in rows)
+    return {
+        "6.1": {"title": "Table 6.1: rigid RP, the trainer's strategy at time t (L631)",
+                "headers": ["rule", "trainer t−1", "agent t−1", "signal t−1", "trainer t", "agent t", "R(t)"],
+                "rows": [[i + 1, *_cells(r, "trainer_before", "agent_before", "signal", "trainer_now", "agent_now", "reward")]
+                         for i, r in enumerate(rows)],
+                "notes": "From RigidRP's rules (shaping/phase_trainers.py): the trainer's phase flips at a signal."},
+        "6.2": {"title": "Table 6.2: the same, simplified: R(t) compares the two phases at t",
+                "headers": ["trainer t", "agent t", "R(t)"], "rows": [list(r) for r in simple], "notes": ""},
+        "6.3": {"title": "Table 6.3: the rigid RP seen by the agent, incoherent", "headers": agent_headers, "rows": agent_rows,
+                "notes": coherence},
+    }
 
 
 def incoherent(view: list[tuple]) -> list[tuple]:

@@ -36,7 +36,7 @@ from hfa.runner import run_trials
 from shaping.experiments.report import cycles as scaled, mean_sd, write_table
 from shaping.experiments.settings import LCS_PARAMS
 from shaping.forgetful import ForgetfulWorld, RailWorld, other
-from shaping.phase_trainers import COLOURS, PHASES, BasicTrainer, FlexibleRP, RigidRP, approaches
+from shaping.phase_trainers import COLOURS, PHASES, BasicTrainer, FlexibleRP, RigidRP, approaches, book_tables
 from shaping.state_word import StateWordController
 
 BASIC_CYCLES, COORDINATOR_CYCLES, TEST_CYCLES = 4000, 12000, 4000
@@ -83,6 +83,10 @@ BOOK_P = {("exp2", "exp1"): (0.4529, 0.0996), ("exp3", "exp1"): (0.1059, 0.0018)
 BOOK_BASIC = (0.9337, 0.0471)
 """The one test figure the OCR kept: a basic behaviour in Exp. 1, mean and s.d. (L687)."""
 RPS = {"flexible": FlexibleRP, "rigid": RigidRP}
+RP_TABLES = {"exp1": False, "exp4": True, "exp5": True, "exp6": True}
+"""The experiments that print the rigid RP's tables, by whether the reinforcement sensor is on: Exp. 1
+with its control, the rigid RP on external signals (Tables 6.1-6.3, L631-L662), and Exp. 4-6, the
+rigid RP with the sensor (Tables 6.4, 6.5, L668)."""
 
 
 def _world(setup: Setup, rail: bool, seed: int) -> ForgetfulWorld:
@@ -398,10 +402,15 @@ def run(name: str, *, runs: int = N_TRIALS, seed: int = 0, scale: float = 1.0, o
                                                                         "Switch, advisor"], advisor_rows,
                                        "The same learned agents tested twice: reinforcement sensor clamped to 1 (L673), and "
                                        "fed by the trainer's verdicts with learning off (the advisor, L673-L676).")
+    rp_tables = book_tables(reinforcement_sensor=RP_TABLES[name]) if name in RP_TABLES else {}
+    for number, table in rp_tables.items():
+        files[f"table_{number}"] = write_table(out_dir, f"ch6-{name}-table-{number}", table["headers"], table["rows"],
+                                               table["notes"], title=table["title"])
     files.update(plot(out_dir, name, results))
     claims = _claims(name, results, p)
     return {"experiment": f"ch6-{name}", "runs": runs, "seed": seed, "scale": scale, "results": results,
-            "mann_whitney": {f"{a} vs {b}: {task}": pv for (a, b, task), pv in p.items()}, "claims": claims, "files": files}
+            "mann_whitney": {f"{a} vs {b}: {task}": pv for (a, b, task), pv in p.items()}, "rp_tables": rp_tables,
+            "claims": claims, "files": files}
 
 
 FIGURES = {"exp1": "6.3", "exp2": "6.5", "exp3": "6.8", "exp4": "6.9", "exp5": "6.10", "exp6": "6.12"}

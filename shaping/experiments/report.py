@@ -23,9 +23,11 @@ def fmt(value: Any) -> str:
     return str(value)
 
 
-def write_table(out_dir: Path, name: str, headers: Sequence[str], rows: Sequence[Sequence[Any]], notes: str = "") -> dict[str, str]:
-    """``name.md`` and ``name.csv`` in ``out_dir``; returns their paths."""
-    md = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+def write_table(out_dir: Path, name: str, headers: Sequence[str], rows: Sequence[Sequence[Any]], notes: str = "",
+                title: str = "") -> dict[str, str]:
+    """``name.md`` (``title`` above the table, ``notes`` below) and ``name.csv`` in ``out_dir``; returns their paths."""
+    md = [f"**{title}**", ""] if title else []
+    md += ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
     md += ["| " + " | ".join(fmt(v) for v in row) + " |" for row in rows]
     buf = io.StringIO()
     writer = csv.writer(buf)

@@ -1,6 +1,7 @@
 """Ch. 6: the forgetful worlds' signals, the state-word controller, the rigid and flexible RPs, and
 short runs of the experiments and of the sequential head-to-head."""
 
+import json
 import math
 
 import numpy as np
@@ -9,6 +10,7 @@ import pytest
 from hfa import registry
 from hfa.errors import RegistryError
 from shaping import autonomouse as am
+from shaping import cli
 from shaping.autonomouse import Pose
 from shaping.errors import ParameterError
 from shaping.experiments import ch6, sequential
@@ -218,6 +220,20 @@ def test_transfer_takes_the_best_rail_coordinator_into_every_2d_trial(tmp_path):
     assert [c["line"] for c in figures["claims"]] == ["L699", "L706"]
     assert (tmp_path / "ch6-exp3-rail.png").exists() and (tmp_path / "ch6-exp3.png").exists()
 
+
+
+def test_the_rigid_rp_experiments_print_the_books_tables(tmp_path, capsys):
+    short = ["--runs", "2", "--scale", "0.02", "--jobs", "1", "--out", str(tmp_path)]
+    assert cli.main(["run", "ch6-exp1", *short]) == 0
+    out = capsys.readouterr().out
+    assert "**Table 6.1: rigid RP, the trainer's strategy at time t (L631)**" in out and "**Table 6.2" in out
+    assert "| 1 | α | OFF | α | + | 9 |" in out and "| 9 | α | OFF | α | − | 1 |" in out  # Table 6.3: rules 1 and 9 clash
+    assert "8 of the 8 situations the agent can see get both signs" in out
+    assert cli.main(["run", "ch6-exp4", *short, "--json"]) == 0
+    tables = json.loads(capsys.readouterr().out)["rp_tables"]
+    assert sorted(tables) == ["6.4", "6.5"]
+    assert [r[0] for r in tables["6.4"]["rows"] if r[-1] == "yes"] == [5, 8, 10, 11]  # the error-recovery rules (L673)
+    assert all(r[-1] == "–" for r in tables["6.5"]["rows"]) and tables["6.5"]["rows"][4] == [5, "β", 0, "OFF", "α", "+", "–"]
 
 def test_mann_whitney_is_two_sided_and_refuses_constant_samples():
     assert ch6.mann_whitney([1.0, 1.0], [1.0, 1.0]) is None
