@@ -25,6 +25,8 @@ import traceback
 from collections import deque
 from pathlib import Path
 
+from hfa.errors import LibraryError
+from hfa.library import Library
 from teleop.panel_commands import Commands
 from teleop.panel_diagram import diagram_svg, tree_markdown
 from teleop.panel_gate import LOOPBACK, Guard, guarded_server
@@ -203,6 +205,14 @@ def main(*, host: str = "127.0.0.1", port: int = 8080, library: str = "hfa-libra
     except ValueError as exc:  # an unknown id: the message lists the known ones
         print(f"hfa panel: {exc}", file=sys.stderr)
         return 2
+    if load is not None:  # refused before serving: in the page the message would go unseen by whoever typed the command
+        try:
+            if not library_path.is_file():
+                raise LibraryError(f"{library_path}: no such library file")
+            Library(library_path).entry(load)
+        except LibraryError as exc:  # names the file and the automata it has
+            print(f"hfa panel: --load {load}: {exc}", file=sys.stderr)
+            return 2
     sim = make_world(spec)
     panel: Panel | None = None
     guard = Guard(host=host, alive=lambda: panel.alive() if panel is not None else {"loop_age_s": 0.0})
