@@ -71,10 +71,16 @@ def run_trials(fn: Callable[..., Any], n_trials: int, *, seed: int = 0, n_jobs: 
         stack.enter_context(on_cluster(scheduler))
         if _CLUSTER.get() is not None:
             n_jobs = -1
-        bar = stack.enter_context(Progress(console=Console(stderr=True), disable=not progress, transient=True))
+        console = Console(stderr=True)
+        # In a log file or a pipe a bar redrawn in place shows nothing: a line per tenth instead.
+        lines = progress and not console.is_terminal
+        bar = stack.enter_context(Progress(console=console, disable=not progress or lines, transient=True))
         task = bar.add_task(description, total=n_trials)
         results: list[Any] = []
         for result in joblib.Parallel(n_jobs=n_jobs, return_as="generator")(jobs):
             results.append(result)
             bar.advance(task)
+            done = len(results)
+            if lines and (done == n_trials or done * 10 // n_trials != (done - 1) * 10 // n_trials):
+                console.print(f"{description}: {done}/{n_trials}", highlight=False, soft_wrap=True)
     return results

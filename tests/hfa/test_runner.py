@@ -31,6 +31,12 @@ def test_progress_goes_to_stderr(capsys):
     assert capsys.readouterr().out == ""
 
 
+def test_progress_in_a_log_file_is_a_line_per_tenth(capsys):
+    run_trials(draw, 20, n_jobs=1, progress=True, description="teaching")
+    err = capsys.readouterr().err.splitlines()  # captured stderr is not a terminal
+    assert err == [f"teaching: {done}/20" for done in range(2, 21, 2)]
+
+
 def test_no_trials_and_bad_counts():
     assert run_trials(draw, 0, progress=False) == []
     for bad in (-1, 2.0, "3"):
