@@ -20,7 +20,7 @@ import re
 import sys
 from dataclasses import dataclass, field, replace
 from importlib.metadata import entry_points
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, Sequence
 
 from hfa.errors import RegistryError, brief
 
@@ -255,13 +255,17 @@ def demonstrator(id: str, name: str, **kwargs: Any) -> Any:
     return known[name](**kwargs)
 
 
-def parse_params(items: list[str], option: str = "--param") -> dict[str, Any]:
-    """World parameters given on a command line as ``KEY=VALUE``, each value JSON (``servo_noise=true``, ``tick_s=0.05``)."""
+def parse_params(items: list[str], option: str = "--param", *, words: Sequence[str] = ()) -> dict[str, Any]:
+    """Parameters given on a command line as ``KEY=VALUE``, each value JSON (``servo_noise=true``, ``tick_s=0.05``)
+    or one of ``words``, taken as text (``ccp_alpha=cv``)."""
     out = {}
     for item in items:
         key, sep, value = item.partition("=")
         if not sep:
             raise RegistryError(f"{option}: expected KEY=VALUE, got {item!r}")
+        if value in words:
+            out[key] = value
+            continue
         try:
             out[key] = json.loads(value)
         except ValueError:

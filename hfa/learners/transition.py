@@ -25,14 +25,15 @@ class TransitionLearner:
 
     Args:
         stateless: If true, every state shares one classifier, making the automaton a policy π(f).
-        max_depth, min_samples_leaf, ccp_alpha: Tree size and pruning (see :class:`TransitionTree`).
+        max_depth, min_samples_leaf, ccp_alpha: Tree size and pruning (see :class:`TransitionTree`;
+            ``ccp_alpha="cv"`` chooses each state's pruning by cross-validation on its examples).
         decision: ``"argmax"`` takes the leaf's most probable state; ``"sample"`` draws from the
             leaf distribution with a generator seeded by ``random_state``.
         random_state: Seed of the trees' tie-breaking and of sampling.
     """
 
     def __init__(self, *, stateless: bool = False, max_depth: int | None = None, min_samples_leaf: int = 1,
-                 ccp_alpha: float = 0.0, decision: str = "argmax", random_state: int = 0) -> None:
+                 ccp_alpha: float | str = 0.0, decision: str = "argmax", random_state: int = 0) -> None:
         self.stateless = stateless
         self.max_depth = max_depth
         self.min_samples_leaf = min_samples_leaf

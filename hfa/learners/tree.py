@@ -4,21 +4,39 @@ Fitting wraps scikit-learn's ``DecisionTreeClassifier``; the fitted tree is then
 Python lists (feature, threshold, children, leaf distribution), which makes one prediction a
 handful of list lookups (a few microseconds, against ~50 µs for ``predict`` on one sample) and
 gives the library an explicit, non-executable form to store.
+
+``ccp_alpha="cv"`` chooses the pruning strength per tree by stratified k-fold cross-validation
+over the tree's own cost-complexity path (scikit-learn's ``cost_complexity_pruning_path`` and
+``GridSearchCV``), so that a leaf grown for a few wrong examples is cut when the held-out
+examples say it does not help. The choice is kept with the tree (``cv_``, stored in the library).
 """
 
 from __future__ import annotations
 
 from typing import Any, Mapping, Sequence
 
+import warnings
+
 import numpy as np
 
 from hfa.errors import NotFitted, brief
 from hfa.features import MAX_MAGNITUDE
 
+CV = "cv"
+"""The ``ccp_alpha`` that asks for the pruning strength to be chosen by cross-validation."""
+CV_FOLDS = 5
+"""Folds of that cross-validation. A tree with one label or fewer than ``2 * CV_FOLDS`` examples is
+not pruned (too few to hold any out); a label with fewer examples than folds is missing from some."""
+
+
+def _alpha(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and 0.0 <= v <= 1.0
+
+
 _CONSTRAINTS = {
     "max_depth": lambda v: v is None or (isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= 64),
     "min_samples_leaf": lambda v: isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= 10_000,
-    "ccp_alpha": lambda v: isinstance(v, (int, float)) and not isinstance(v, bool) and 0.0 <= v <= 1.0,
+    "ccp_alpha": lambda v: v == CV if isinstance(v, str) else _alpha(v),
     "random_state": lambda v: isinstance(v, int) and not isinstance(v, bool) and 0 <= v < 2**32,
 }
 
@@ -36,11 +54,19 @@ class TransitionTree:
     Args:
         max_depth: Maximum depth of the tree (None: grow until leaves are pure).
         min_samples_leaf: Minimum number of examples in a leaf.
-        ccp_alpha: Cost-complexity pruning strength (0: no pruning).
-        random_state: Seed of scikit-learn's feature permutation (ties between equal splits).
+        ccp_alpha: Cost-complexity pruning strength from 0 (no pruning) to 1, or ``"cv"``: the
+            strength on this tree's pruning path with the best mean accuracy over
+            :data:`CV_FOLDS` stratified folds (the strongest among equals), folds shuffled with
+            ``random_state``.
+        random_state: Seed of scikit-learn's feature permutation (ties between equal splits) and
+            of the cross-validation's folds.
+
+    Attributes:
+        cv_: With ``ccp_alpha="cv"``, what was chosen: ``{"ccp_alpha": A, "accuracy": mean held-out
+            accuracy}`` (accuracy None: too few examples or one label, not pruned); else None.
     """
 
-    def __init__(self, *, max_depth: int | None = None, min_samples_leaf: int = 1, ccp_alpha: float = 0.0, random_state: int = 0) -> None:
+    def __init__(self, *, max_depth: int | None = None, min_samples_leaf: int = 1, ccp_alpha: float | str = 0.0, random_state: int = 0) -> None:
         self.max_depth = max_depth
         self.min_samples_leaf = min_samples_leaf
         self.ccp_alpha = ccp_alpha
@@ -60,7 +86,13 @@ class TransitionTree:
         X_arr = np.asarray(X, dtype=float).reshape(len(y), -1)
         if X_arr.shape[1] == 0:  # no features: the tree is its root, the label frequencies
             X_arr = np.zeros((len(y), 1))
-        clf = DecisionTreeClassifier(**self.get_params()).fit(X_arr, np.asarray(y, dtype=object))
+        labels = np.asarray(y, dtype=object)
+        params = self.get_params()
+        self.cv_ = None
+        if self.ccp_alpha == CV:
+            self.cv_ = _cross_validated_alpha(DecisionTreeClassifier(**{**params, "ccp_alpha": 0.0}), X_arr, labels, self.random_state)
+            params["ccp_alpha"] = self.cv_["ccp_alpha"]
+        clf = DecisionTreeClassifier(**params).fit(X_arr, labels)
         t = clf.tree_
         self.classes_ = [str(c) for c in clf.classes_]
         self.feature_ = [int(f) for f in t.feature]
@@ -100,6 +132,7 @@ class TransitionTree:
         return {
             "classes": self.classes_, "n_features": self.n_features_in_, "feature": self.feature_,
             "threshold": self.threshold_, "left": self.left_, "right": self.right_, "proba": self.proba_,
+            **({"cv": dict(self.cv_)} if self.cv_ is not None else {}),
         }
 
     @classmethod
@@ -137,7 +170,39 @@ class TransitionTree:
             p = proba[i]
             if len(p) != len(classes) or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and 0 <= x <= 1 for x in p) or abs(sum(p) - 1) > 1e-6:
                 raise ValueError(f"tree.proba[{i}] is not a distribution over {len(classes)} classes")
+        tree.cv_ = _check_cv(data.get("cv"), tree.ccp_alpha == CV)
         tree.classes_, tree.n_features_in_ = classes, n_features
         tree.feature_, tree.threshold_ = feature, [float(t) for t in threshold]
         tree.left_, tree.right_, tree.proba_ = left, right, proba
         return tree
+
+
+def _check_cv(cv: Any, wanted: bool) -> dict[str, Any] | None:
+    """A stored tree's ``cv`` field: there exactly when the learner's ccp_alpha is "cv"; ValueError names it."""
+    if not wanted:
+        if cv is not None:
+            raise ValueError("tree.cv: only a tree whose learner has ccp_alpha='cv' says what cross-validation chose")
+        return None
+    if not isinstance(cv, dict) or set(cv) != {"ccp_alpha", "accuracy"}:
+        raise ValueError(f"tree.cv: must be {{'ccp_alpha': A, 'accuracy': S or null}} (the learner has ccp_alpha='cv'), got {brief(cv)}")
+    accuracy = cv["accuracy"]
+    if not _alpha(cv["ccp_alpha"]) or not (accuracy is None or _alpha(accuracy)):
+        raise ValueError(f"tree.cv: ccp_alpha and accuracy must be numbers from 0 to 1 (accuracy may be null), got {brief(cv)}")
+    return {"ccp_alpha": float(cv["ccp_alpha"]), "accuracy": None if accuracy is None else float(accuracy)}
+
+
+def _cross_validated_alpha(tree: Any, X: np.ndarray, y: np.ndarray, seed: int) -> dict[str, Any]:
+    """The strongest pruning on ``tree``'s cost-complexity path whose mean held-out accuracy is the best."""
+    from sklearn.model_selection import GridSearchCV, StratifiedKFold
+
+    if len(set(y)) < 2 or len(y) < 2 * CV_FOLDS:
+        return {"ccp_alpha": 0.0, "accuracy": None}
+    alphas = np.unique(np.clip(tree.cost_complexity_pruning_path(X, y).ccp_alphas, 0.0, 1.0))  # float error makes some -1e-17
+    search = GridSearchCV(tree, {"ccp_alpha": [float(a) for a in alphas]}, refit=False,
+                          cv=StratifiedKFold(CV_FOLDS, shuffle=True, random_state=seed))
+    with warnings.catch_warnings():  # a label rarer than the folds is a wrong press or two, the case pruning is for
+        warnings.filterwarnings("ignore", message="The least populated class", category=UserWarning)
+        search.fit(X, y)
+    scores = search.cv_results_["mean_test_score"]
+    best = int(np.flatnonzero(scores >= scores.max() - 1e-12)[-1])
+    return {"ccp_alpha": float(alphas[best]), "accuracy": round(float(scores[best]), 6)}

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from hfa.learners.tree import CV
 from hfa.registry import parse_params
 from teleop import worlds
 from teleop.cli import add_cluster_arguments, checked_command
@@ -15,7 +16,7 @@ from teleop.studies import hierarchy, novices, report
 def _novices(args: argparse.Namespace) -> tuple[int, list[str]]:
     figures = novices.novices(n_demonstrators=args.demonstrators, minutes=args.minutes, starts=worlds.parse_starts(args.starts),
                               trials=args.trials, time_limit_s=args.time_limit, seed=args.seed, world_params=parse_params(args.param),
-                              learner=parse_params(args.learner, "--learner"), compensate=args.compensate, cloning=args.cloning, n_jobs=args.jobs,
+                              learner=parse_params(args.learner, "--learner", words=(CV,)), compensate=args.compensate, cloning=args.cloning, n_jobs=args.jobs,
                               scheduler=args.scheduler,
                               progress=True)
     if args.out:
@@ -57,7 +58,8 @@ def add_parser(subparsers) -> None:
     _common(p, starts=worlds.starts_text(novices.STUDY_STARTS), trials=10, time_limit=90.0)
     p.add_argument("--minutes", type=float, default=5.0, help="each demonstrator's budget of simulated training time (default: 5)")
     p.add_argument("--learner", action="append", default=[], metavar="KEY=VALUE",
-                   help="transition-learner parameter for the sessions, e.g. min_samples_leaf=2 or ccp_alpha=0.01")
+                   help="transition-learner parameter for the sessions, e.g. min_samples_leaf=2, ccp_alpha=0.01 or ccp_alpha=cv "
+                        "(pruning chosen by cross-validation)")
     p.add_argument("--cloning", action=argparse.BooleanOptionalAction, default=True,
                    help="also evaluate behaviour cloning (stateless tree, MLP) on the same examples (default: yes)")
     p.set_defaults(func=_novices)

@@ -189,10 +189,40 @@ def test_tree_size_settings_take_effect():
     assert n_nodes["pruned"] == 1
 
 
+def one_slip(n=40, slip=0.21):
+    """``n`` examples in state a over x in [0, 1): b below 0.5, c above, and one c at ``slip`` (a wrong button)."""
+    auto = Automaton("slip", {"b": ScriptedBehaviour("b"), "c": ScriptedBehaviour("c")}, [X])
+    auto.examples.examples = [Example("a", vec(i / n), "b" if i / n < 0.5 else "c", 0.0, "directive", 1) for i in range(n)]
+    auto.examples.examples.append(Example("a", vec(slip), "c", 0.0, "directive", 2))
+    return auto
+
+
+def test_pruning_chosen_by_cross_validation_cuts_the_leaf_of_a_wrong_example():
+    auto = one_slip()
+    assert auto.fit().transition("a", vec(0.21)) == "c"  # unpruned, the slip has its own leaf
+    auto.learner = TransitionLearner(ccp_alpha="cv")
+    tree = auto.fit().learner.tree_for("a")
+    assert auto.transition("a", vec(0.21)) == "b" and auto.transition("a", vec(0.8)) == "c"
+    assert tree.cv_["ccp_alpha"] > 0 and 0.9 < tree.cv_["accuracy"] <= 1
+    assert len(tree.feature_) == 3  # the one split at 0.5 is what the held-out examples support
+    assert TransitionLearner(ccp_alpha="cv").fit(auto.examples.examples, auto.encoder).tree_for("a").cv_ == tree.cv_  # seeded folds
+
+
+def test_cross_validation_leaves_too_few_examples_and_one_label_unpruned(recwarn):
+    for auto in (one_slip(n=8), one_slip(n=40, slip=0.9)):  # 9 examples; 41 but every one labelled alike above 0.5
+        if auto.examples.examples[-1].features["x"] == 0.9:
+            auto.examples.examples = [e for e in auto.examples.examples if e.next_state == "c"]
+        plain = auto.fit().learner.tree_for("a")
+        auto.learner = TransitionLearner(ccp_alpha="cv")
+        tree = auto.fit().learner.tree_for("a")
+        assert tree.cv_ == {"ccp_alpha": 0.0, "accuracy": None} and tree.to_dict() == {**plain.to_dict(), "cv": tree.cv_}
+    assert not [w for w in recwarn if "least populated" in str(w.message)]
+
+
 @pytest.mark.parametrize("params, name", [
     ({"max_depth": 0}, "max_depth"), ({"max_depth": 2.5}, "max_depth"), ({"max_depth": True}, "max_depth"),
     ({"min_samples_leaf": 0}, "min_samples_leaf"), ({"min_samples_leaf": "3"}, "min_samples_leaf"),
-    ({"ccp_alpha": -0.1}, "ccp_alpha"), ({"ccp_alpha": float("nan")}, "ccp_alpha"),
+    ({"ccp_alpha": -0.1}, "ccp_alpha"), ({"ccp_alpha": float("nan")}, "ccp_alpha"), ({"ccp_alpha": "CV"}, "ccp_alpha"),
     ({"random_state": -1}, "random_state"), ({"decision": "vote"}, "decision"), ({"stateless": 1}, "stateless"),
 ])
 def test_bad_settings_are_refused_naming_the_parameter(params, name):

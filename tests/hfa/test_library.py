@@ -271,6 +271,21 @@ def test_delete_refuses_an_automaton_still_in_use(lib):
         lib.load("x")
 
 
+def test_pruning_chosen_by_cross_validation_is_saved_with_each_tree(tmp_path):
+    library = Library(tmp_path / "lib.json")
+    auto = approach(ccp_alpha="cv")
+    library.save(auto)
+    entry = json.loads(library.path.read_text())["automata"]["approach"]
+    assert entry["learner"]["ccp_alpha"] == "cv"
+    assert {k: t["cv"] for k, t in entry["trees"].items()} == {k: t.cv_ for k, t in auto.learner.trees_.items()}
+    loaded = library.load("approach")
+    assert {k: t.cv_ for k, t in loaded.learner.trees_.items()} == {k: t.cv_ for k, t in auto.learner.trees_.items()}
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        vector = random_vector(rng)
+        assert all(loaded.transition(s, vector) == auto.transition(s, vector) for s in (START, *APPROACH_STATES))
+
+
 def test_trivial_automata_round_trip(tmp_path):
     library = Library(tmp_path / "lib.json")
     library.save(trivial(WalkForward(), "walk2"))
@@ -426,6 +441,12 @@ BAD = {
     "tree width": (lambda text, doc: json.dumps(_set(doc, (*TREE, "n_features"), 20)), ["trees.start", "does not fit"]),
     "tree features absurd": (lambda text, doc: json.dumps(_set(doc, (*TREE, "n_features"), 10**9)), ["trees.start", "n_features"]),
     "tree proba": (lambda text, doc: json.dumps(_set(doc, (*TREE, "proba", 0), [0.5] * 9)), ["trees.start", "proba[0]"]),
+    "cv without cv": (lambda text, doc: json.dumps(_set(doc, (*TREE, "cv"), {"ccp_alpha": 0.1, "accuracy": 0.9})),
+                      ["trees.start", "tree.cv: only a tree whose learner has ccp_alpha='cv'"]),
+    "cv learner, tree without": (lambda text, doc: json.dumps(_set(doc, (*A, "learner", "ccp_alpha"), "cv")),
+                                 ["automata.approach", "tree.cv: must be", "got None"]),
+    "ccp_alpha word": (lambda text, doc: json.dumps(_set(doc, (*A, "learner", "ccp_alpha"), "auto")),
+                       ["automata.approach", "ccp_alpha='auto' is out of range"]),
     "tree state": (lambda text, doc: json.dumps(_set(doc, (*A, "trees", "fly"), doc["automata"]["approach"]["trees"][START])),
                    ["trees.fly", "no such state"]),
 }
