@@ -10,18 +10,20 @@ from typing import Any, Mapping
 from hfa import registry
 from hfa.cli import printable
 from hfa.errors import LibraryError
+from hfa.learners.contradictions import contradictions
 from hfa.library import FORMAT_VERSION, Library
 
 
 def summary(name: str, entry: Mapping[str, Any]) -> dict[str, Any]:
     """What ``show --json`` prints of one entry: its world, parameters, states with their behaviours
-    and bindings, features, learner, example counts and tree sizes."""
+    and bindings, features, learner, example counts, tree sizes and the pruning cross-validation chose."""
     examples = entry.get("examples", [])
     return {"name": name, "world": entry["world"], "parameters": list(entry.get("parameters", [])),
             "states": {s: {"behavior": dict(v["behavior"]), "bindings": dict(v["bindings"])} for s, v in entry["states"].items()},
             "features": list(entry.get("features", [])), "learner": dict(entry.get("learner", {})),
             "n_examples": len(examples), "examples_by_kind": dict(sorted(Counter(e["kind"] for e in examples).items())),
-            "trees": {k: len(t["feature"]) for k, t in (entry.get("trees") or {}).items()}}
+            "trees": {k: len(t["feature"]) for k, t in (entry.get("trees") or {}).items()},
+            "pruning": {k: t["cv"] for k, t in (entry.get("trees") or {}).items() if "cv" in t}}
 
 
 def _call(name: str, bindings: Mapping[str, str]) -> str:
@@ -53,14 +55,25 @@ def _line(s: Mapping[str, Any]) -> str:
 
 def _show(s: Mapping[str, Any]) -> list[str]:
     width = max((len(n) for n in s["states"]), default=0)
-    trees = ", ".join(f"{k} {n} nodes" for k, n in s["trees"].items()) or "not fitted"
+    trees = ", ".join(f"{k} {n} nodes{_pruning_text(s['pruning'].get(k))}" for k, n in s["trees"].items()) or "not fitted"
     kinds = ", ".join(f"{n} {k}" for k, n in s["examples_by_kind"].items())
+    flags = s.get("contradictions", [])
     return [f"{s['name']}", f"  world:      {_world_text(s['world'])}",
             f"  parameters: {', '.join(s['parameters']) or 'none'}", "  states:",
             *(f"    {n:<{width}}  {_state_text(v)}" for n, v in s["states"].items()),
             f"  features:   {', '.join(_feature_text(f) + ':' + f['kind'] for f in s['features']) or 'none'}",
             f"  learner:    {', '.join(f'{k}={v}' for k, v in s['learner'].items()) or 'the defaults'}",
-            f"  examples:   {s['n_examples']}{f' ({kinds})' if kinds else ''}", f"  trees:      {trees}"]
+            f"  examples:   {s['n_examples']}{f' ({kinds})' if kinds else ''}", f"  trees:      {trees}",
+            f"  contradictions: {len(flags) or 'none'}" + (" (same features, different next states: the outvoted label is the likely slip)" if flags else ""),
+            *(f"    {c['text']}" for c in flags)]
+
+
+def _pruning_text(cv: Mapping[str, Any] | None) -> str:
+    if cv is None:
+        return ""
+    if cv["accuracy"] is None:
+        return " (unpruned: too few examples to cross-validate)"
+    return f" (ccp_alpha={cv['ccp_alpha']:.3g} by cross-validation, held-out accuracy {cv['accuracy']:.2f})"
 
 
 def _main(args: argparse.Namespace) -> int:
@@ -92,7 +105,9 @@ def _main(args: argparse.Namespace) -> int:
     else:
         if not args.name:
             raise SystemExit("hfa library show: give the automaton's NAME after the path")
-        shown = summary(args.name, lib.entry(args.name))
+        auto, entry = lib.load_with_entry(args.name)
+        found = contradictions(auto.examples.examples, auto.encoder, stateless=auto.learner.stateless)
+        shown = {**summary(args.name, entry), "contradictions": [{**c.to_dict(), "text": c.text()} for c in found]}
         print(json.dumps(shown) if args.json else "\n".join(printable(line) for line in _show(shown)))
     return 0
 

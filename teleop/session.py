@@ -6,7 +6,8 @@ makes the robot perform that behaviour and stores examples by the paper's rule (
 :class:`hfa.training.Trainer`); :meth:`Session.test` fits the classifiers and lets the automaton
 drive; a directive given while testing is a correction and goes back to training. :meth:`undo`
 drops the examples of the last directives, :meth:`blame` names the examples behind the last
-transition the automaton chose and :meth:`forget` drops them; :meth:`save` puts the automaton in
+transition the automaton chose, :meth:`contradictions` the examples that agree on the features but
+not on the next state, and :meth:`forget` drops them; :meth:`save` puts the automaton in
 the library (unused states discarded by :meth:`hfa.library.Library.save`) and :meth:`reopen`
 brings one back for more training.
 
@@ -35,6 +36,7 @@ from hfa.behaviors.atomic import ATOMIC, make_atomic
 from hfa.errors import UnboundParameter, brief
 from hfa.features import Feature, check_vector
 from hfa.learners.blame import blame as blame_examples
+from hfa.learners.contradictions import Contradiction, contradictions as find_contradictions
 from hfa.learners.examples import Example, ExampleSet
 from hfa.learners.transition import TransitionLearner
 from hfa.library import Library, entry_version
@@ -373,6 +375,13 @@ class Session:
             if state is None or features is None or chosen is None or not self.automaton.fitted:
                 return []
             return blame_examples(self.automaton.learner, self.automaton.examples.examples, state, features, chosen)
+
+    def contradictions(self) -> list[Contradiction]:
+        """Groups of examples that no tree can tell apart but that name different next states
+        (a wrong button or a late press, as a rule), the most recent first; :meth:`forget` drops a slip."""
+        with self._lock:
+            auto = self.automaton
+            return find_contradictions(auto.examples.examples, auto.encoder, stateless=auto.learner.stateless)
 
     def forget(self, examples: Iterable[Example | Mapping[str, Any]]) -> None:
         """Drop the given examples (as :meth:`blame` names them); refits if testing."""

@@ -8,7 +8,7 @@ from importlib.metadata import EntryPoint
 import pytest
 
 import hfa.cli
-from hfa import START, Automaton, FeatureUse, State, boolean, trivial
+from hfa import START, Automaton, FeatureUse, State, TransitionLearner, boolean, trivial
 from hfa.behaviors import TurnLeft, WalkForward, action
 from hfa.cli import main
 from hfa.library import Library
@@ -79,6 +79,23 @@ def test_show_and_ls_give_the_world_the_parameters_and_the_bindings(tmp_path, ca
     assert capsys.readouterr().out.splitlines() == [
         "doorkey: hfa/DoorKey-v0; 3 states [go_key=go_to(target=key), pickup=pickup, go_goal=go_to(target=goal)]; 6 examples; features [door_open]",
         "go_to(target): hfa/DoorKey-v0; 1 states [ahead=forward]; 2 examples; features [facing(target=$target)]"]
+
+
+def test_show_lists_contradictions_and_the_pruning_cross_validation_chose(tmp_path, capsys):
+    auto = Automaton("servo", {"walk": WalkForward(), "left": TurnLeft()}, [boolean("seen")], learner=TransitionLearner(ccp_alpha="cv"))
+    for i, nxt in enumerate(["walk", "left", "walk"]):  # from start, not seen: walk, left (the slip), walk
+        auto.examples.record(START, nxt, {"seen": False, "done": False, "failed": False}, time_s=float(i))
+    path = tmp_path / "lib.json"
+    Library(path).save(auto.fit())
+    assert main(["library", "show", str(path), "servo"]) == 0
+    text = capsys.readouterr().out
+    assert "start 1 nodes (unpruned: too few examples to cross-validate)" in text
+    assert ("  contradictions: 1 (same features, different next states: the outvoted label is the likely slip)\n"
+            "    in start with seen=False: walk x2 (directive 1 at 0.0 s, directive 3 at 2.0 s); left x1 (directive 2 at 1.0 s)\n") in text
+    assert main(["library", "show", str(path), "servo", "--json"]) == 0
+    shown = json.loads(capsys.readouterr().out)
+    assert shown["pruning"]["start"] == {"ccp_alpha": 0.0, "accuracy": None}
+    assert [list(c["labels"]) for c in shown["contradictions"]] == [["walk", "left"]]
 
 
 def test_a_minimal_hand_written_file_is_listed_and_shown(tmp_path, capsys):

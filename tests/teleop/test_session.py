@@ -98,6 +98,21 @@ def test_blame_names_the_examples_behind_a_wrong_transition_and_forget_drops_the
         session.forget(culprits[:1])
 
 
+def test_a_wrong_button_fixed_at_once_is_flagged_as_a_contradiction_and_forgetting_it_clears_the_flag(session):
+    session.direct("forwardL")
+    session.step(5)
+    assert session.contradictions() == []
+    slip = session.direct("right")  # the wrong button, and at once (same features) the one meant
+    session.direct("left")
+    (flag,) = session.contradictions()
+    assert flag.state == "right" and flag.features == slip[1].features
+    assert {label: [(e.kind, e.directive) for e in es] for label, es in flag.labels.items()} == {
+        "right": [("default", 2)], "left": [("directive", 3)]}
+    assert f"directive 2 at {slip[0].time_s:.1f} s" in flag.text()
+    session.forget(slip)
+    assert session.contradictions() == []
+
+
 def test_save_discards_unused_states_and_reopen_trains_further(session, library):
     session.direct("forwardL")
     session.step(20)
