@@ -11,6 +11,7 @@ from hfa import registry
 from hfa.cli import printable
 from hfa.errors import LibraryError
 from hfa.learners.contradictions import contradictions
+from hfa.learners.tree import pruning_text
 from hfa.library import FORMAT_VERSION, Library
 
 
@@ -55,7 +56,7 @@ def _line(s: Mapping[str, Any]) -> str:
 
 def _show(s: Mapping[str, Any]) -> list[str]:
     width = max((len(n) for n in s["states"]), default=0)
-    trees = ", ".join(f"{k} {n} nodes{_pruning_text(s['pruning'].get(k))}" for k, n in s["trees"].items()) or "not fitted"
+    trees = ", ".join(f"{k} {n} nodes" + (f" ({pruning_text(s['pruning'][k])})" if k in s["pruning"] else "") for k, n in s["trees"].items()) or "not fitted"
     kinds = ", ".join(f"{n} {k}" for k, n in s["examples_by_kind"].items())
     flags = s.get("contradictions", [])
     return [f"{s['name']}", f"  world:      {_world_text(s['world'])}",
@@ -66,14 +67,6 @@ def _show(s: Mapping[str, Any]) -> list[str]:
             f"  examples:   {s['n_examples']}{f' ({kinds})' if kinds else ''}", f"  trees:      {trees}",
             f"  contradictions: {len(flags) or 'none'}" + (" (same features, different next states: the outvoted label is the likely slip)" if flags else ""),
             *(f"    {c['text']}" for c in flags)]
-
-
-def _pruning_text(cv: Mapping[str, Any] | None) -> str:
-    if cv is None:
-        return ""
-    if cv["accuracy"] is None:
-        return " (unpruned: too few examples to cross-validate)"
-    return f" (ccp_alpha={cv['ccp_alpha']:.3g} by cross-validation, held-out accuracy {cv['accuracy']:.2f})"
 
 
 def _main(args: argparse.Namespace) -> int:

@@ -14,7 +14,9 @@ from collections import Counter
 from html import escape
 from typing import Iterable, Mapping
 
+from hfa.learners.contradictions import contradictions
 from hfa.learners.transition import SHARED
+from hfa.learners.tree import pruning_text
 
 WIDTH, HEIGHT, RADIUS_PX = 300, 230, 26
 ACTIVE, IDLE, EDGE = "#f59f00", "#e7f5ff", "#495057"
@@ -80,7 +82,8 @@ def diagram_svg(states: tuple[str, ...], current: str, examples: Iterable, distr
 
 
 def tree_markdown(automaton, state: str) -> str:
-    """The learned tree of ``state`` as rules: feature thresholds, leaf probabilities, and the examples in each leaf."""
+    """The learned tree of ``state`` as rules: feature thresholds, leaf probabilities, the examples in each leaf,
+    and the examples that contradict each other (same features, different next states)."""
     if not automaton.fitted:
         return f"**{escape(state)}**: no tree yet. Switch to test (T) to fit the classifiers from the examples."
     learner = automaton.learner
@@ -94,7 +97,8 @@ def tree_markdown(automaton, state: str) -> str:
     for e in examples:
         per_leaf.setdefault(tree.leaf(encoder.encode(e.features)), []).append(e)
     lines = [f"**Tree of {escape(state)}**" + (" (stateless: one tree for every state)" if learner.stateless else "")
-             + f": {len(examples)} examples"]
+             + f": {len(examples)} examples"
+             + (f", {pruning_text(tree.cv_)}" if tree.cv_ else "")]
 
     def walk(node: int, depth: int) -> None:
         pad = "&nbsp;" * (4 * depth)
@@ -116,4 +120,8 @@ def tree_markdown(automaton, state: str) -> str:
         walk(tree.right_[node], depth + 1)
 
     walk(0, 0)
+    flags = contradictions(examples, encoder, stateless=learner.stateless)
+    if flags:
+        lines.append(f"**Contradictions ({len(flags)})**, the same features with different next states (the outvoted is the likely slip): "
+                     + "; ".join(escape(c.text()) for c in flags[:2]) + (" …" if len(flags) > 2 else ""))
     return "\n\n".join(lines)

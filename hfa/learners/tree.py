@@ -177,6 +177,15 @@ class TransitionTree:
         return tree
 
 
+def pruning_text(cv: Mapping[str, Any] | None) -> str:
+    """What cross-validation chose for a tree (its ``cv_``, or a stored tree's ``cv``), for a person; "" if it was not asked."""
+    if cv is None:
+        return ""
+    if cv["accuracy"] is None:
+        return "unpruned: too few examples or one label to cross-validate"
+    return f"ccp_alpha={cv['ccp_alpha']:.3g} by cross-validation, held-out accuracy {cv['accuracy']:.2f}"
+
+
 def _check_cv(cv: Any, wanted: bool) -> dict[str, Any] | None:
     """A stored tree's ``cv`` field: there exactly when the learner's ccp_alpha is "cv"; ValueError names it."""
     if not wanted:

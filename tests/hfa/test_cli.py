@@ -89,7 +89,7 @@ def test_show_lists_contradictions_and_the_pruning_cross_validation_chose(tmp_pa
     Library(path).save(auto.fit())
     assert main(["library", "show", str(path), "servo"]) == 0
     text = capsys.readouterr().out
-    assert "start 1 nodes (unpruned: too few examples to cross-validate)" in text
+    assert "start 1 nodes (unpruned: too few examples or one label to cross-validate)" in text
     assert ("  contradictions: 1 (same features, different next states: the outvoted label is the likely slip)\n"
             "    in start with seen=False: walk x2 (directive 1 at 0.0 s, directive 3 at 2.0 s); left x1 (directive 2 at 1.0 s)\n") in text
     assert main(["library", "show", str(path), "servo", "--json"]) == 0

@@ -15,6 +15,7 @@ import viser
 
 from hfa.demo import ball_servo_automaton
 from hfa.errors import LibraryError
+from hfa.learners import TransitionLearner
 from hfa.learners.examples import ExampleSet
 from hfa.library import Library
 from hfa.toy import ToyWorld
@@ -91,6 +92,20 @@ def test_tree_markdown_gives_thresholds_leaf_probabilities_and_the_examples_of_e
     text = tree_markdown(auto.fit(), "start")
     assert "if ball_x ≤ 300:" in text and "→ **left 1.00** (1 examples: t=1.0)" in text and "→ **right 1.00**" in text
     assert "no examples start here" in tree_markdown(auto, "forwardL")
+
+
+def test_tree_markdown_flags_contradicting_examples_and_the_pruning_cross_validation_chose():
+    auto = ball_servo_automaton()
+    auto.learner = TransitionLearner(ccp_alpha="cv")
+    unseen = {"ball_x": -1.0, "ball_visible": False, "done": False, "failed": False}
+    for i, state in enumerate(("left", "right", "left")):  # the ball out of view: left, right (the slip), left
+        auto.examples.record("start", state, unseen, time_s=float(i))
+    text = tree_markdown(auto.fit(), "start")
+    assert "3 examples, unpruned: too few examples or one label to cross-validate" in text
+    assert ("**Contradictions (1)**, the same features with different next states (the outvoted is the likely slip): "
+            "in start with ball_x=-1, ball_visible=False: left x2 (directive 1 at 0.0 s, directive 3 at 2.0 s); right x1") in text
+    auto.examples.examples = auto.examples.examples[:2]
+    assert "Contradictions" not in tree_markdown(auto.fit(), "start")
 
 
 def _run_until(panel, done, timeout_s: float = 30.0) -> None:
