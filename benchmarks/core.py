@@ -1,4 +1,4 @@
-"""``hfa bench core``: fit time, 3-level tick latency, and one scikit-learn predict as the baseline."""
+"""``hfa bench core``: fit time (pruning chosen by cross-validation too), 3-level tick latency, and one scikit-learn predict as the baseline."""
 
 from __future__ import annotations
 
@@ -10,6 +10,8 @@ from sklearn.tree import DecisionTreeClassifier
 
 from hfa.automaton import trivial
 from hfa.demo import ball_servo_automaton, train
+from hfa.learners import TransitionLearner, TransitionTree
+from hfa.learners.tree import CV
 from hfa.toy import ToyWorld
 
 
@@ -34,6 +36,14 @@ def run(*, repeats: int = 5, progress: bool = True) -> dict:
     auto = ball_servo_automaton()
     auto.examples.examples = list(demonstrated.examples.examples[:200])
     fit_s = _median_s(auto.fit, repeats, 5)
+    auto.learner = TransitionLearner(ccp_alpha=CV)
+    fit_cv_s = _median_s(auto.fit, repeats, 1)
+    auto.learner = TransitionLearner()
+    rows = [auto.encoder.encode(e.features) for e in demonstrated.examples]
+    labels = [e.next_state for e in demonstrated.examples]
+    tree_fit_ms = {f"{n}{'_cv' if alpha == CV else ''}": round(1e3 * _median_s(lambda: TransitionTree(ccp_alpha=alpha).fit(rows[:n], labels[:n]),
+                                                                            repeats, 1), 2)
+                   for n in (40, 300) for alpha in (0.0, CV)}
 
     world = ToyWorld()
     world.reset(seed=1)
@@ -59,7 +69,9 @@ def run(*, repeats: int = 5, progress: bool = True) -> dict:
     tick_us = (tick_s - world_tick_s) * 1e6
     return {
         "fit_ms": round(fit_s * 1e3, 3),
+        "fit_ms_cv": round(fit_cv_s * 1e3, 3),
         "n_examples_fit": len(auto.examples),
+        "tree_fit_ms": tree_fit_ms,
         "tick_us_3level": round(tick_us, 2),
         "sklearn_predict_us": round(predict_s * 1e6, 2),
         "tick_vs_one_predict": round(tick_us / (predict_s * 1e6), 3),

@@ -175,7 +175,7 @@ def test_bench_core_prints_one_json_object():
     assert proc.returncode == 0, proc.stderr
     figures = json.loads(proc.stdout)
     assert isinstance(figures, dict) and proc.stdout.count("\n") == 1
-    for key in ("fit_ms", "tick_us_3level", "sklearn_predict_us"):
+    for key in ("fit_ms", "fit_ms_cv", "tick_us_3level", "sklearn_predict_us"):
         assert isinstance(figures[key], (int, float)) and figures[key] > 0, key
 
 
