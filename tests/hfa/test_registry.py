@@ -103,3 +103,11 @@ def test_hfa_worlds_lists_features_targets_behaviours_and_starts(capsys):
     assert main(["worlds", "hfa/Toy-v0"]) == 0
     out = capsys.readouterr().out
     assert "tick_s=0.1 (float in [0.001, 1.0])" in out and "behaviors: idle, walk_forward" in out
+
+
+def test_command_line_parameters_are_json_or_one_of_the_words_given():
+    assert registry.parse_params(["ccp_alpha=cv", "min_samples_leaf=2"], "--learner", words=("cv",)) == {"ccp_alpha": "cv", "min_samples_leaf": 2}
+    with pytest.raises(RegistryError, match=r"--learner ccp_alpha: 'auto' is not a JSON value"):
+        registry.parse_params(["ccp_alpha=auto"], "--learner", words=("cv",))
+    with pytest.raises(RegistryError, match="is not a JSON value"):
+        registry.parse_params(["ccp_alpha=cv"], "--learner")
