@@ -25,6 +25,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from hfa.learners import TransitionLearner
 from hfa.library import Library
 from hfa.runner import on_cluster, run_trials
 from teleop import worlds
@@ -168,6 +169,10 @@ def novices(*, n_demonstrators: int = 5, minutes: float = 5.0, starts: Sequence[
     """
     if not 0 < minutes <= 60:
         raise ValueError(f"--minutes must be in (0, 60], got {minutes!r}")
+    try:  # before any world is built: a typo should not cost the first person's teaching
+        TransitionLearner(**dict(learner or {})).validate()
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"--learner: {exc}") from None
     people, world, starts = study_setup(n_demonstrators, starts, trials, time_limit_s, seed, world_params)
     t0 = time.perf_counter()
     with on_cluster(scheduler):

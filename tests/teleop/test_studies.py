@@ -57,5 +57,9 @@ def test_bad_study_input_is_one_line(capsys):
     assert "--demonstrators must be a positive integer, got 0" in capsys.readouterr().err
     assert main(["study", "novices", "--minutes", "-1"]) == 1
     assert "--minutes must be in (0, 60], got -1.0" in capsys.readouterr().err
+    assert main(["study", "novices", "--learner", "ccp_alpha=2"]) == 1
+    assert "--learner: tree parameter ccp_alpha=2 is out of range" in capsys.readouterr().err
+    assert main(["study", "novices", "--learner", "ccp_alpha=auto"]) == 1
+    assert "--learner ccp_alpha: 'auto' is not a JSON value" in capsys.readouterr().err
     assert main(["study", "hierarchy", "--starts", "7"]) == 1
     assert "pose number must be one of [1, 2, 3], got 7" in capsys.readouterr().err
