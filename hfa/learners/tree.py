@@ -13,9 +13,8 @@ examples say it does not help. The choice is kept with the tree (``cv_``, stored
 
 from __future__ import annotations
 
-from typing import Any, Mapping, Sequence
-
 import warnings
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
