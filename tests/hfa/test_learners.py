@@ -208,7 +208,7 @@ def test_pruning_chosen_by_cross_validation_cuts_the_leaf_of_a_wrong_example():
     assert TransitionLearner(ccp_alpha="cv").fit(auto.examples.examples, auto.encoder).tree_for("a").cv_ == tree.cv_  # seeded folds
 
 
-def test_cross_validation_leaves_too_few_examples_and_one_label_unpruned(recwarn):
+def test_cross_validation_leaves_too_few_examples_and_one_label_unpruned_and_takes_a_rare_label_quietly(recwarn):
     for auto in (one_slip(n=8), one_slip(n=40, slip=0.9)):  # 9 examples; 41 but every one labelled alike above 0.5
         if auto.examples.examples[-1].features["x"] == 0.9:
             auto.examples.examples = [e for e in auto.examples.examples if e.next_state == "c"]
@@ -216,6 +216,10 @@ def test_cross_validation_leaves_too_few_examples_and_one_label_unpruned(recwarn
         auto.learner = TransitionLearner(ccp_alpha="cv")
         tree = auto.fit().learner.tree_for("a")
         assert tree.cv_ == {"ccp_alpha": 0.0, "accuracy": None} and tree.to_dict() == {**plain.to_dict(), "cv": tree.cv_}
+    rare = one_slip()
+    rare.examples.examples.append(Example("a", vec(0.33), "d", 0.0, "directive", 3))  # a label rarer than the folds
+    rare.learner = TransitionLearner(ccp_alpha="cv")
+    assert rare.fit().learner.tree_for("a").cv_["accuracy"] is not None
     assert not [w for w in recwarn if "least populated" in str(w.message)]
 
 
