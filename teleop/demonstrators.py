@@ -55,14 +55,20 @@ class ExpertDemonstrator:
     Args:
         reaction_s: How old the features are that the decision is made from.
         protocol: The protocol (default: :class:`ForwardLRDemonstrator` with its defaults).
+        patient: Press only on what was seen after the last press, as a person who waits to see a press
+            take effect: no press undoes the previous one because of a view older than it, so a noisy
+            feature near a threshold is not answered with a press every tick (the recipes' stop teachers).
     """
 
-    def __init__(self, *, reaction_s: float = HUMAN_REACTION_S, protocol=None) -> None:
+    def __init__(self, *, reaction_s: float = HUMAN_REACTION_S, protocol=None, patient: bool = False) -> None:
         _check_delay(reaction_s)
         self.reaction_s = reaction_s
         self.protocol = protocol if protocol is not None else ForwardLRDemonstrator()
+        self.patient = patient
 
     def act(self, session) -> str | None:
+        if self.patient and session.tick - round(self.reaction_s / session.tick_s) <= session.last_directive_tick:
+            return None
         want = self.protocol.choose(session.state, _seen(session, self.reaction_s))
         return None if want == session.state else want
 

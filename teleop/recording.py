@@ -79,7 +79,7 @@ def approach_and_stop(world, spec, library, *, demonstrator, journal_dir=None, o
     _play(first, demonstrator, APPROACH_PLAN, on_tick)
     second = _session(world, spec, library, journal_dir, STOP_PLAN[0], name="approach_and_stop",
                       states={"approach": {"automaton": "approach"}, "stop": "stop"}, features=("ball_size", "ball_visible"), reaction_s=reaction_s)
-    stopper = ExpertDemonstrator(protocol=registry.demonstrator(spec["id"], "stop_when_big"), reaction_s=demonstrator.reaction_s)
+    stopper = ExpertDemonstrator(protocol=registry.demonstrator(spec["id"], "stop_when_big"), reaction_s=demonstrator.reaction_s, patient=True)
     _play(second, stopper, STOP_PLAN, on_tick)
     return [first, second]
 
@@ -99,7 +99,7 @@ def monolithic_approach_and_stop(world, spec, library, *, demonstrator, journal_
     s = _session(world, spec, library, journal_dir, SERVO_PLAN[0], name="approach_and_stop_flat",
                  states={**BALL_SERVO_STATES, "stop": "stop"}, features=(*BALL_SERVO_FEATURES, "ball_size"), reaction_s=reaction_s)
     teacher = ExpertDemonstrator(protocol=registry.demonstrator(spec["id"], "stop_when_big", servo=demonstrator.protocol),
-                                 reaction_s=demonstrator.reaction_s)
+                                 reaction_s=demonstrator.reaction_s, patient=True)
     plan = [Episode(seed=e.seed, start=e.start, test=e.test, end_state="stop", time_limit_s=45.0) for e in APPROACH_PLAN + STOP_PLAN]
     return [_play(s, teacher, plan, on_tick)]
 

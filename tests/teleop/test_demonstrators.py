@@ -17,6 +17,19 @@ def test_the_expert_reacts_to_what_it_saw_a_reaction_time_ago(session):
     assert ExpertDemonstrator(reaction_s=0.0).act(session) == "left"
 
 
+def test_a_patient_expert_waits_to_see_its_last_press_take_effect(session):
+    session.direct("forwardL")
+    session.world.yaw -= 1.2  # the ball leaves the view to the left
+    session.step(10)
+    session.direct("forwardR")  # a press the ball's loss does not explain (a wrong button)
+    session.step(2)
+    hasty, patient = ExpertDemonstrator(reaction_s=0.5), ExpertDemonstrator(reaction_s=0.5, patient=True)
+    assert hasty.act(session) == "right"  # answers a view from before that press
+    assert patient.act(session) is None
+    session.step(4)  # 0.5 s (5 ticks) after the press it sees the world since then
+    assert patient.act(session) == "right"
+
+
 def _examples(session, demonstrator):
     run(session, demonstrator, [Episode(seed=1, start=1, time_limit_s=30.0)], save=False)
     return session.automaton.examples.to_list()
