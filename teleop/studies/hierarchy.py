@@ -33,6 +33,12 @@ from teleop.studies.novices import demonstrators, measured_reaction_s, study_set
 RECIPES = {"hierarchy": (approach_and_stop, "approach_and_stop"), "monolithic": (monolithic_approach_and_stop, "approach_and_stop_flat")}
 
 
+def _corrections(session) -> dict[str, int]:
+    """The directives given while the automaton drove (the rest were given in training episodes), and the examples they added."""
+    records = [r for r in session.records if r["op"] == "direct" and any(e["kind"] == "correction" for e in r["examples"])]
+    return {"n_corrections": len(records), "n_correction_examples": sum(len(r["examples"]) for r in records)}
+
+
 def _record_trial(index: int, *, study_seed: int, world: Mapping[str, Any], n: int, recipe: str, compensate: bool) -> dict[str, Any]:
     person = demonstrators(n, seed=study_seed)[index]
     reaction_s = measured_reaction_s(person) if compensate else 0.0
@@ -46,8 +52,8 @@ def _record_trial(index: int, *, study_seed: int, world: Mapping[str, Any], n: i
             automaton = Library(library).load(name)
     finally:
         worlds.close(w)
-    phases = [{"name": p["name"], "n_examples": p["n_examples"], "n_directives": sum(e["op"] == "direct" for e in p["events"])}
-              for p in demo["phases"]]
+    phases = [{"name": p["name"], "n_examples": p["n_examples"], "n_directives": sum(e["op"] == "direct" for e in p["events"]),
+               **_corrections(s)} for p, s in zip(demo["phases"], sessions)]
     return {"automaton": automaton, "phases": phases, "n_examples": sum(p["n_examples"] for p in phases),
             "n_directives": sum(p["n_directives"] for p in phases), "minutes": round(demonstration.duration_s(demo) / 60.0, 2),
             "compensated_reaction_s": reaction_s}
@@ -78,9 +84,13 @@ def hierarchy(*, n_demonstrators: int = 5, starts: Sequence[Any] = (1, 2, 3), tr
     totals = {f"{recipe}_examples": sum(p[recipe]["n_examples"] for p in per_person) for recipe in RECIPES}
     for recipe in RECIPES:
         totals[f"{recipe}_directives"] = sum(p[recipe]["n_directives"] for p in per_person)
+        totals[f"{recipe}_corrections"] = sum(ph["n_corrections"] for p in per_person for ph in p[recipe]["phases"])
         totals[f"{recipe}_minutes"] = round(sum(p[recipe]["minutes"] for p in per_person), 2)
         totals[f"{recipe}_success_rate"] = sum(p[recipe]["success_rate"] for p in per_person) / len(per_person)
     totals["example_ratio"] = round(totals["hierarchy_examples"] / totals["monolithic_examples"], 3)
+    # What the new behaviour costs when the servo is already in the library (reported; the goal counts both phases).
+    totals["top_level_examples"] = sum(p["hierarchy"]["phases"][-1]["n_examples"] for p in per_person)
+    totals["top_level_example_ratio"] = round(totals["top_level_examples"] / totals["monolithic_examples"], 3)
     return {"study": "hierarchy", "n_demonstrators": n_demonstrators, "world": world, "goal": "stop",
             "starts": [worlds.start_label(s) for s in starts], "trials_per_start": trials, "time_limit_s": time_limit_s, "seed": seed,
             "compensate": compensate, "totals": totals, "goal_met": totals["example_ratio"] <= 0.5 and totals["hierarchy_success_rate"] >= totals["monolithic_success_rate"],

@@ -110,16 +110,23 @@ def novices_lines(figures: Mapping[str, Any]) -> list[str]:
 
 
 def plot_examples(figures: Mapping[str, Any], path: str | Path) -> None:
-    """Examples per demonstrator: the hierarchy (its two automata stacked) beside the monolithic automaton."""
+    """Examples per demonstrator: the hierarchy (its two automata stacked) beside the monolithic automaton;
+    hatched: the examples that corrections added while the automaton drove."""
     plt = _pyplot()
     people = figures["demonstrators"]
     fig, ax = plt.subplots(figsize=(1.3 * len(people) + 2, 3.0))
     xs = list(range(len(people)))
-    low = [p["hierarchy"]["phases"][0]["n_examples"] for p in people]
-    top = [p["hierarchy"]["phases"][1]["n_examples"] for p in people]
-    ax.bar([x - 0.2 for x in xs], low, 0.4, label="hierarchy: approach")
-    ax.bar([x - 0.2 for x in xs], top, 0.4, bottom=low, label="hierarchy: approach_and_stop")
-    ax.bar([x + 0.2 for x in xs], [p["monolithic"]["n_examples"] for p in people], 0.4, label="monolithic")
+    bars = (("hierarchy", 0, -0.2, "hierarchy: approach"), ("hierarchy", 1, -0.2, "hierarchy: approach_and_stop"),
+            ("monolithic", 0, 0.2, "monolithic"))
+    bottom = {-0.2: [0] * len(people), 0.2: [0] * len(people)}
+    for (recipe, phase, dx, label), colour in zip(bars, ("C0", "C1", "C2")):
+        rows = [p[recipe]["phases"][phase] for p in people]
+        trained = [r["n_examples"] - r["n_correction_examples"] for r in rows]
+        ax.bar([x + dx for x in xs], trained, 0.4, bottom=bottom[dx], color=colour, label=label)
+        bottom[dx] = [b + t for b, t in zip(bottom[dx], trained)]
+        ax.bar([x + dx for x in xs], [r["n_correction_examples"] for r in rows], 0.4, bottom=bottom[dx], color=colour, hatch="//",
+               edgecolor="white")
+        bottom[dx] = [b + r["n_correction_examples"] for b, r in zip(bottom[dx], rows)]
     ax.set_xticks(xs, [f"{p['demonstrator']}: {p['profile']['name']}" for p in people], rotation=20, fontsize=7)
     ax.set_ylabel("examples")
     ax.legend(fontsize=7)
@@ -144,18 +151,23 @@ def _write(figures: Mapping[str, Any], out_dir: str | Path, name: str, plots: Ma
     return {k: str(v) for k, v in paths.items()}
 
 
+def _directives(recipe: Mapping[str, Any]) -> str:
+    return f"{recipe['n_directives']} directives ({sum(ph['n_corrections'] for ph in recipe['phases'])} corrections)"
+
+
 def hierarchy_lines(figures: Mapping[str, Any]) -> list[str]:
     """The comparison as text."""
     lines = []
     for p in figures["demonstrators"]:
         h, m = p["hierarchy"], p["monolithic"]
         lines.append(f"{p['demonstrator']} {p['profile']['name']}: hierarchy {h['n_examples']} examples "
-                     f"({' + '.join(str(ph['n_examples']) for ph in h['phases'])}), {h['n_directives']} directives, "
+                     f"({' + '.join(str(ph['n_examples']) for ph in h['phases'])}), {_directives(h)}, "
                      f"{h['minutes']} min, {h['success_rate']:.0%} stopped in the band; monolithic {m['n_examples']} examples, "
-                     f"{m['n_directives']} directives, {m['minutes']} min, {m['success_rate']:.0%}")
+                     f"{_directives(m)}, {m['minutes']} min, {m['success_rate']:.0%}")
     t = figures["totals"]
     lines.append(f"total: hierarchy {t['hierarchy_examples']} examples, {t['hierarchy_success_rate']:.0%}; monolithic "
                  f"{t['monolithic_examples']} examples, {t['monolithic_success_rate']:.0%}; ratio {t['example_ratio']} "
-                 f"(goal <= 0.5 with at least the same success: {'met' if figures['goal_met'] else 'not met'})")
+                 f"(goal <= 0.5 with at least the same success: {'met' if figures['goal_met'] else 'not met'}); "
+                 f"top level alone (servo already in the library) {t['top_level_examples']} examples, ratio {t['top_level_example_ratio']}")
     lines.append(f"{figures['wall_time_s']} s wall")
     return lines

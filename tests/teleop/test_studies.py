@@ -45,6 +45,9 @@ def test_a_short_hierarchy_study(tmp_path, capsys):
     person = figures["demonstrators"][0]
     assert [p["name"] for p in person["hierarchy"]["phases"]] == ["approach", "approach_and_stop"]
     assert person["hierarchy"]["n_examples"] == sum(p["n_examples"] for p in person["hierarchy"]["phases"])
+    for recipe in ("hierarchy", "monolithic"):  # the plans end in tests, and the first episode is directed
+        assert all(0 <= p["n_corrections"] < p["n_directives"] for p in person[recipe]["phases"])
+    assert figures["totals"]["top_level_examples"] == person["hierarchy"]["phases"][1]["n_examples"]
     assert figures["compensate"] is False and person["hierarchy"]["compensated_reaction_s"] == person["monolithic"]["compensated_reaction_s"] == 0
     assert figures["totals"]["example_ratio"] == round(person["hierarchy"]["n_examples"] / person["monolithic"]["n_examples"], 3)
     assert len(person["monolithic"]["trials"]) == 1 and (out / "examples.png").read_bytes()[:4] == b"\x89PNG"
