@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 import dataclasses
 from dataclasses import dataclass
-from typing import Any, Mapping, Protocol
+from typing import Any, Collection, Mapping, Protocol
 
 import numpy as np
 
@@ -57,20 +57,25 @@ class ExpertDemonstrator:
         protocol: The protocol (default: :class:`ForwardLRDemonstrator` with its defaults).
         patient: Press only on what was seen after the last press, as a person who waits to see a press
             take effect: no press undoes the previous one because of a view older than it, so a noisy
-            feature near a threshold is not answered with a press every tick (the recipes' stop teachers).
+            feature near a threshold is not answered with a press every tick. True: every press; a set
+            of state names: presses into or out of those states only (the monolithic stop teacher is
+            patient about ``stop``, as the hierarchy's stop teacher, and hasty about servoing, as its person).
     """
 
-    def __init__(self, *, reaction_s: float = HUMAN_REACTION_S, protocol=None, patient: bool = False) -> None:
+    def __init__(self, *, reaction_s: float = HUMAN_REACTION_S, protocol=None, patient: bool | Collection[str] = False) -> None:
         _check_delay(reaction_s)
         self.reaction_s = reaction_s
         self.protocol = protocol if protocol is not None else ForwardLRDemonstrator()
         self.patient = patient
 
     def act(self, session) -> str | None:
-        if self.patient and session.tick - round(self.reaction_s / session.tick_s) <= session.last_directive_tick:
-            return None
         want = self.protocol.choose(session.state, _seen(session, self.reaction_s))
-        return None if want == session.state else want
+        if want == session.state:
+            return None
+        waits = self.patient is True or bool({want, session.state} & set(self.patient or ()))
+        if waits and session.tick - round(self.reaction_s / session.tick_s) <= session.last_directive_tick:
+            return None
+        return want
 
 
 class NoviceDemonstrator:

@@ -13,7 +13,8 @@ it drives, from the paper's three start poses:
   (``hfa.registry.demonstrator(id, "stop_when_big")``), so a world without one has no such recipe.
 * ``monolithic-approach-and-stop``: the same task as one 5-state automaton over the episodes of
   both hierarchy phases (the paper's comparison; not shipped). A novice's mistakes apply to the
-  servo phase only; the stop rule is always the expert's.
+  servo phase only; the stop rule is always the expert's, patient in both recipes (it presses only on
+  what it saw after its last press: the ball's size jumps around the stop threshold).
 * ``doorkey`` (world ``hfa/DoorKey-v0``): phase 1 teaches the parameterised ``go_to(target)``
   once, over episodes bound in turn to the key, the door and the goal; phase 2 teaches ``doorkey``
   with go_to(key), pickup, go_to(door), toggle, go_to(goal) and forward (see
@@ -99,7 +100,7 @@ def monolithic_approach_and_stop(world, spec, library, *, demonstrator, journal_
     s = _session(world, spec, library, journal_dir, SERVO_PLAN[0], name="approach_and_stop_flat",
                  states={**BALL_SERVO_STATES, "stop": "stop"}, features=(*BALL_SERVO_FEATURES, "ball_size"), reaction_s=reaction_s)
     teacher = ExpertDemonstrator(protocol=registry.demonstrator(spec["id"], "stop_when_big", servo=demonstrator.protocol),
-                                 reaction_s=demonstrator.reaction_s, patient=True)
+                                 reaction_s=demonstrator.reaction_s, patient={"stop"})
     plan = [Episode(seed=e.seed, start=e.start, test=e.test, end_state="stop", time_limit_s=45.0) for e in APPROACH_PLAN + STOP_PLAN]
     return [_play(s, teacher, plan, on_tick)]
 

@@ -5,15 +5,17 @@ The paper's comparison, on the humanoid with several demonstrators. Each simulat
 
 * ``approach-and-stop``: first the 4-state servo ``approach`` (the person teaches it, mistakes
   and all), then ``approach_and_stop`` over it with two states, approach and stop, over the ball's
-  size (taught by the stop rule at the person's reaction time);
+  size (taught by the stop rule at the person's reaction time, patiently: no press on a view older than its last one);
 * ``monolithic-approach-and-stop``: one 5-state automaton over x, visibility and size, taught
-  over the episodes of both hierarchy phases by the stop rule with the person's protocol at the
-  person's reaction time, without the person's late and wrong presses. The comparison therefore
-  favours the monolithic automaton.
+  over the episodes of both hierarchy phases by the same patient stop rule with the person's
+  protocol at the person's reaction time, without the person's late and wrong presses and
+  overshooting turns. The comparison therefore favours the monolithic automaton.
 
 Both are evaluated with the goal ``stop`` (standing still 15-40 cm from the ball for 2 s) from
 the same poses, with camera noise. Goal: the hierarchy needs at most half the examples for at
-least the same success.
+least the same success, counting both its phases, as the paper's expert trained the servo first and
+then the top level over it; the top level alone (the cost when the servo is already in the library)
+is reported beside.
 """
 
 from __future__ import annotations

@@ -26,6 +26,7 @@ def test_a_patient_expert_waits_to_see_its_last_press_take_effect(session):
     hasty, patient = ExpertDemonstrator(reaction_s=0.5), ExpertDemonstrator(reaction_s=0.5, patient=True)
     assert hasty.act(session) == "right"  # answers a view from before that press
     assert patient.act(session) is None
+    assert ExpertDemonstrator(reaction_s=0.5, patient={"stop"}).act(session) == "right"  # patient about stopping only
     session.step(4)  # 0.5 s (5 ticks) after the press it sees the world since then
     assert patient.act(session) == "right"
 
