@@ -128,7 +128,7 @@ def plot_examples(figures: Mapping[str, Any], path: str | Path) -> None:
                edgecolor="white")
         bottom[dx] = [b + r["n_correction_examples"] for b, r in zip(bottom[dx], rows)]
     ax.set_xticks(xs, [f"{p['demonstrator']}: {p['profile']['name']}" for p in people], rotation=20, fontsize=7)
-    ax.set_ylabel("examples")
+    ax.set_ylabel("examples (hatched: from corrections)")
     ax.legend(fontsize=7)
     fig.tight_layout()
     save_figure(fig, path)
