@@ -13,8 +13,8 @@ it drives, from the paper's three start poses:
   (``hfa.registry.demonstrator(id, "stop_when_big")``), so a world without one has no such recipe.
 * ``monolithic-approach-and-stop``: the same task as one 5-state automaton over the episodes of
   both hierarchy phases (the paper's comparison; not shipped). A novice's mistakes apply to the
-  servo phase only; the stop rule is always the expert's, patient in both recipes (it presses only on
-  what it saw after its last press: the ball's size jumps around the stop threshold).
+  servo phase only; the stop rule is always the expert's, patient (it presses into or out of stop only
+  on what it saw after its last press: the ball's size jumps around the stop threshold).
 * ``doorkey`` (world ``hfa/DoorKey-v0``): phase 1 teaches the parameterised ``go_to(target)``
   once, over episodes bound in turn to the key, the door and the goal; phase 2 teaches ``doorkey``
   with go_to(key), pickup, go_to(door), toggle, go_to(goal) and forward (see

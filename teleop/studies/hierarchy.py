@@ -7,8 +7,8 @@ The paper's comparison, on the humanoid with several demonstrators. Each simulat
   and all), then ``approach_and_stop`` over it with two states, approach and stop, over the ball's
   size (taught by the stop rule at the person's reaction time, patiently: no press on a view older than its last one);
 * ``monolithic-approach-and-stop``: one 5-state automaton over x, visibility and size, taught
-  over the episodes of both hierarchy phases by the same patient stop rule with the person's
-  protocol at the person's reaction time, without the person's late and wrong presses and
+  over the episodes of both hierarchy phases by the stop rule (patient about stopping, as the
+  hierarchy's) with the person's protocol at the person's reaction time, without the person's late and wrong presses and
   overshooting turns. The comparison therefore favours the monolithic automaton.
 
 Both are evaluated with the goal ``stop`` (standing still 15-40 cm from the ball for 2 s) from
