@@ -8,9 +8,14 @@ Figures (medians over ``repeats``, each repeat with its own seed; the default ro
   which stay meaningful when other jobs share the cores.
 - ``forward_speed_m_s``, ``lateral_drift_m_per_2m``: walking straight until 2 m are covered.
 - ``turn_rate_deg_s``: the slower of turning left and turning right, steady state.
+- ``motion_M_speed_m_s``, ``motion_M_turn_deg_s`` for each moving motion M (forward, left,
+  right, forward_left, forward_right): speed along the path (sampled once a gait cycle, so the
+  sway cancels) and turn rate (positive left), steady state; ``arc_turn_rate_deg_s`` and
+  ``arc_speed_m_s``: the slower arc's.
 - ``soak_falls``: falls (detected by the IMU, robot reset where it fell) in ``soak_s`` simulated
-  seconds of random commands held 0.5-5 s, summed over the repeats (one 10-minute soak each);
-  ``soak_falls_servo_noise``: the same with servo and IMU noise on.
+  seconds of random commands (any :class:`~hfa.world.Motion`, arcs included) held 0.5-5 s, summed
+  over the repeats (one 10-minute soak each); ``soak_falls_servo_noise``: the same with servo and
+  IMU noise on.
 - ``rtf_vision`` and its companions come from :func:`benchmarks.sim_vision.rtf_vision`.
 
 :func:`real_time_factors` times any number of simulated seconds with a per-step callback, for
@@ -106,16 +111,20 @@ def _walk(seed: int) -> tuple[float, float]:
         p.disconnect(client)
 
 
-def _turn_rate_deg_s(seed: int, motion: Motion) -> float:
+def _rates(seed: int, motion: Motion) -> tuple[float, float]:
+    """Speed along the path (m/s) and turn rate (deg/s, positive left) of ``motion``, steady state."""
     client, robot = robot_on_plane(seed)
     try:
         robot.locomote(motion)
         _advance(client, robot, SETTLE_S)
-        yaws = [robot.base_pose()[2]]
-        for _ in range(int(TURN_S / 0.5)):
-            _advance(client, robot, 0.5)
-            yaws.append(robot.base_pose()[2])
-        return abs(math.degrees(np.unwrap(yaws)[-1] - yaws[0])) / TURN_S
+        cycle_s = 2 * robot.gait.params.step_period_s
+        poses = [robot.base_pose()]
+        for _ in range(round(TURN_S / cycle_s)):
+            _advance(client, robot, cycle_s)
+            poses.append(robot.base_pose())
+        path_m = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(poses, poses[1:]))
+        yaws = [pose[2] for pose in poses]
+        return path_m / TURN_S, math.degrees(np.unwrap(yaws)[-1] - yaws[0]) / TURN_S
     finally:
         p.disconnect(client)
 
@@ -147,8 +156,12 @@ def run(*, repeats: int = 5, progress: bool = True) -> dict:
     rows = []
     for k in tqdm(range(repeats), desc="sim", disable=not progress):
         speed, drift = _walk(k)
-        left, right = _turn_rate_deg_s(k, Motion.LEFT), _turn_rate_deg_s(k, Motion.RIGHT)
-        rows.append({**_rtfs(k), "forward_speed_m_s": speed, "lateral_drift_m_per_2m": drift,
+        rates = {m.value: _rates(k, m) for m in Motion if m != Motion.STOP}
+        left, right = abs(rates["left"][1]), abs(rates["right"][1])
+        rows.append({**_rtfs(k), **{f"motion_{m}_{key}": v for m, r in rates.items() for key, v in zip(("speed_m_s", "turn_deg_s"), r)},
+                     "arc_turn_rate_deg_s": min(abs(rates["forward_left"][1]), abs(rates["forward_right"][1])),
+                     "arc_speed_m_s": min(rates["forward_left"][0], rates["forward_right"][0]),
+                     "forward_speed_m_s": speed, "lateral_drift_m_per_2m": drift,
                      "turn_rate_deg_s": min(left, right), "turn_left_deg_s": left, "turn_right_deg_s": right,
                      "falls": _soak(k, False), "falls_noisy": _soak(k, True)})
 
@@ -166,6 +179,9 @@ def run(*, repeats: int = 5, progress: bool = True) -> dict:
         "turn_rate_deg_s": round(median("turn_rate_deg_s"), 1),
         "turn_left_deg_s": round(median("turn_left_deg_s"), 1),
         "turn_right_deg_s": round(median("turn_right_deg_s"), 1),
+        "arc_speed_m_s": round(median("arc_speed_m_s"), 4),
+        "arc_turn_rate_deg_s": round(median("arc_turn_rate_deg_s"), 1),
+        **{key: round(median(key), 4 if key.endswith("m_s") else 1) for key in rows[0] if key.startswith("motion_")},
         "soak_falls": int(sum(r["falls"] for r in rows)),
         "soak_falls_servo_noise": int(sum(r["falls_noisy"] for r in rows)),
         "soak_s": SOAK_S * repeats,

@@ -16,7 +16,7 @@ import numpy as np
 from hfa.demonstrators import STOP_DISTANCE_M, StopWhenBig, pinhole_ball_size
 from hfa.features import Feature, boolean, continuous
 from hfa.registry import Param, register
-from hfa.world import Focus, GroundTruth, Motion, Shape, Truth, Views, World
+from hfa.world import LOCOMOTION, Focus, GroundTruth, Motion, Shape, Truth, Views, World
 
 IMAGE_WIDTH_PX = 640
 IMAGE_HEIGHT_PX = 480
@@ -42,7 +42,10 @@ class ToyBody:
         self.motion = Motion.STOP
 
     def locomote(self, motion: Motion) -> None:
-        self.motion = Motion(motion)
+        motion = Motion(motion)
+        if motion in (Motion.FORWARD_LEFT, Motion.FORWARD_RIGHT):
+            raise ValueError(f"the toy body does not walk on arcs ({motion.value!r}); its behaviours: {', '.join(LOCOMOTION)}")
+        self.motion = motion
 
 
 BALL_RADIUS_M = 0.05

@@ -38,23 +38,32 @@ if TYPE_CHECKING:
 
 
 class Motion(str, enum.Enum):
-    """The locomotion commands of walking bodies (the toy, the humanoid, the AutonoMouse)."""
+    """The locomotion commands of walking bodies (the toy, the humanoid, the AutonoMouse).
+
+    Every such body performs the first four; the arcs (walk forward while turning) only a body
+    whose world declares ``walk_forward_left``/``walk_forward_right`` in :attr:`World.behaviors`
+    (the humanoid); the others refuse them.
+    """
 
     FORWARD = "forward"
     LEFT = "left"
     RIGHT = "right"
     STOP = "stop"
+    FORWARD_LEFT = "forward_left"
+    FORWARD_RIGHT = "forward_right"
 
 
 class Body(Protocol):
     """What atomic locomotion behaviours command. The body keeps the latest command until changed."""
 
     def locomote(self, motion: Motion) -> None:
-        """Walk forward, turn left, turn right or stop, from the next tick on."""
+        """Walk forward, turn left, turn right, stop (or walk on an arc, if it can), from the next tick on."""
 
 
 LOCOMOTION = ("idle", "walk_forward", "turn_left", "turn_right", "stop")
-"""The atomic behaviours of a body that understands :class:`Motion`."""
+"""The atomic behaviours of a body that understands :class:`Motion` (its first four)."""
+ARCS = ("walk_forward_left", "walk_forward_right")
+"""The atomic behaviours of the arcs, for a body that also walks while turning."""
 
 
 class World(ABC):

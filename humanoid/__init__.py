@@ -6,7 +6,8 @@ import gymnasium as _gymnasium
 
 from humanoid.errors import DependencyNotInstalled, Error
 
-_gymnasium.register(id="humanoid/BallServo-v0", entry_point="humanoid.env:BallServoEnv")
+_gymnasium.register(id="humanoid/BallServo-v0", entry_point="humanoid.env:BallServoEnv", kwargs={"arcs": False})
+_gymnasium.register(id="humanoid/BallServo-v1", entry_point="humanoid.env:BallServoEnv")
 
 EVAL_PIXEL_NOISE_SD = 12.0
 """The cameras' pixel noise (sd, 0..255 units) evaluations use unless told otherwise, so that trials

@@ -1,9 +1,9 @@
-"""``humanoid/BallServo-v0``: the paper's visual-servoing task as a Gymnasium environment.
+"""``humanoid/BallServo-v1``: the paper's visual-servoing task as a Gymnasium environment.
 
-``import humanoid`` registers it: ``gymnasium.make("humanoid/BallServo-v0")``.
+``import humanoid`` registers it: ``gymnasium.make("humanoid/BallServo-v1")`` (and v0, without the arcs).
 
 The same :class:`~humanoid.world.HumanoidWorld` the automata run in: an action starts one of the
-atomic behaviours (walk_forward, turn_left, turn_right, stop) exactly as an automaton's transition
+atomic behaviours (walk_forward, turn_left, turn_right, stop and the two arcs) exactly as an automaton's transition
 would, and the observation is the vision features. The functions below say what a world's state is
 in the environment's terms; the world uses them too, to be this environment (``env_spec``), so
 that a demonstration in ``humanoid/BallField-v1`` can be written as a dataset of it.
@@ -25,9 +25,9 @@ from humanoid.field import START_POSES
 from humanoid.vision import MASTER, NOT_MEASURED_M, NOT_VISIBLE_X_PX, StereoVision
 from humanoid.world import HumanoidWorld
 
-ACTIONS = ("walk_forward", "turn_left", "turn_right", "stop")
-"""Action ``i`` runs the atomic behaviour ``ACTIONS[i]``."""
-ID = "humanoid/BallServo-v0"
+ACTIONS = ("walk_forward", "turn_left", "turn_right", "stop", "walk_forward_left", "walk_forward_right")
+"""Action ``i`` runs the atomic behaviour ``ACTIONS[i]`` (v0 has the first four)."""
+ID = "humanoid/BallServo-v1"
 TIME_LIMIT_S = 60.0
 
 _BOUNDS = {
@@ -70,7 +70,8 @@ def env_spec(world: HumanoidWorld) -> gym.envs.registration.EnvSpec:
                                                     "time_limit_s": TIME_LIMIT_S})
 
 
-_ACTION_OF = {Motion.FORWARD: "walk_forward", Motion.LEFT: "turn_left", Motion.RIGHT: "turn_right", Motion.STOP: "stop"}
+_ACTION_OF = {Motion.FORWARD: "walk_forward", Motion.LEFT: "turn_left", Motion.RIGHT: "turn_right", Motion.STOP: "stop",
+              Motion.FORWARD_LEFT: "walk_forward_left", Motion.FORWARD_RIGHT: "walk_forward_right"}
 
 
 def action_of(motion: Motion) -> int:
@@ -95,14 +96,17 @@ class BallServoEnv(gym.Env):
         noise_sd: Image noise of the cameras (0..255 intensity units).
         servo_noise: Passed to the robot.
         render_mode: None or ``"rgb_array"`` (the master camera's view, 320x240).
+        arcs: Whether actions 4 and 5 (walking on arcs) exist (v1) or not (v0).
 
     Version History:
-        v0: initial version.
+        v1: actions 4 and 5 walk forward on an arc to the left and right; 0-3 as in v0.
+        v0: initial version (four actions).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, *, start=None, time_limit_s: float = TIME_LIMIT_S, noise_sd: float = 0.0, servo_noise: bool = False, render_mode: str | None = None):
+    def __init__(self, *, start=None, time_limit_s: float = TIME_LIMIT_S, noise_sd: float = 0.0, servo_noise: bool = False, render_mode: str | None = None,
+                 arcs: bool = True):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
         if not isinstance(time_limit_s, (int, float)) or not time_limit_s > 0:
@@ -111,7 +115,8 @@ class BallServoEnv(gym.Env):
         self.time_limit_s = float(time_limit_s)
         self.render_mode = render_mode
         self.world = HumanoidWorld(vision=StereoVision(noise_sd=noise_sd), servo_noise=servo_noise)
-        self.action_space = spaces.Discrete(len(ACTIONS))
+        self.actions = ACTIONS if arcs else ACTIONS[:4]
+        self.action_space = spaces.Discrete(len(self.actions))
         self.observation_space = observation_space(self.world)
         self._behavior = None
         self._needs_reset = True
@@ -134,12 +139,12 @@ class BallServoEnv(gym.Env):
         return observation(self.world), self._info()
 
     def step(self, action):
-        """Run ``ACTIONS[action]`` for one tick (0.1 s)."""
+        """Run ``self.actions[action]`` for one tick (0.1 s)."""
         if self._needs_reset:
             raise gym.error.ResetNeeded("call reset() before step()")
         if not self.action_space.contains(action):
-            raise ValueError(f"action must be an int in [0, {len(ACTIONS)}), got {action!r}")
-        name = ACTIONS[int(action)]
+            raise ValueError(f"action must be an int in [0, {len(self.actions)}), got {action!r}")
+        name = self.actions[int(action)]
         if self._behavior is None or self._behavior.name != name:
             if self._behavior is not None:
                 self._behavior.stop(self.world)

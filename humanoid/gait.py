@@ -6,7 +6,8 @@ on a smooth arc. The legs have hip yaw and ankle roll but no hip roll, so the we
 sideways by leaning the whole body over the ankles (the ankle rolls keep the soles flat), following
 the linear inverted pendulum whose zero-moment point steps from sole to sole. Turning comes from
 the hip yaws: the feet turn relative to the hips while on the ground, the way a step is taken.
-Step length, turn and stepping amplitude move toward the
+The arcs (:attr:`Motion.FORWARD_LEFT`, :attr:`Motion.FORWARD_RIGHT`) take full forward steps
+with ``arc_turn_step_rad`` of turn in each. Step length, turn and stepping amplitude move toward the
 command's values at bounded rates, so any command can follow any other at any tick. Foot poses
 go through the legs' closed-form inverse kinematics (:class:`humanoid.leg_ik.LegIK`) to joint targets; the
 robot moves only through those targets.
@@ -23,6 +24,9 @@ from hfa.world import Motion
 from humanoid.kinematics import Kinematics
 from humanoid.leg_ik import LegIK
 from humanoid.urdf import NECK_JOINTS, SIDES, joint_names
+
+
+_FORWARD = (Motion.FORWARD, Motion.FORWARD_LEFT, Motion.FORWARD_RIGHT)
 
 
 def _wrapped(angle_rad: float) -> float:
@@ -49,6 +53,8 @@ class GaitParams:
     """Forward travel of a sole relative to the hips during one ground phase."""
     turn_step_rad: float = 0.13
     """Turn of a sole relative to the hips during one ground phase (positive: the robot turns left)."""
+    arc_turn_step_rad: float = 0.065
+    """The same while walking on an arc (with a full step length)."""
     ramp_s: float = 0.6
     """Time for the amplitude, step length or turn to go from zero to full."""
     gyro_roll_gain: float = 0.05
@@ -127,8 +133,9 @@ class Gait:
 
     def _update_command(self, dt: float) -> None:
         p = self.params
-        goal_length = p.step_length_m if self.motion == Motion.FORWARD else 0.0
-        goal_turn = {Motion.LEFT: p.turn_step_rad, Motion.RIGHT: -p.turn_step_rad}.get(self.motion, 0.0)
+        goal_length = p.step_length_m if self.motion in _FORWARD else 0.0
+        goal_turn = {Motion.LEFT: p.turn_step_rad, Motion.RIGHT: -p.turn_step_rad,
+                     Motion.FORWARD_LEFT: p.arc_turn_step_rad, Motion.FORWARD_RIGHT: -p.arc_turn_step_rad}.get(self.motion, 0.0)
         if self.motion == Motion.FORWARD:
             limit = p.heading_turn_limit_rad
             goal_turn = min(max(-p.heading_gain * self._heading_error_rad, -limit), limit)

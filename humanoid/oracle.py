@@ -73,3 +73,36 @@ class BallServoOracle(Behavior):
     def on_stop(self, world: "HumanoidWorld") -> None:
         self.motion = Motion.STOP
         world.body.locomote(Motion.STOP)
+
+
+ARC_WITHIN_RAD = math.radians(60.0)
+
+
+class ArcServoOracle(BallServoOracle):
+    """PRIVILEGED ground-truth ball servoing that may also walk on arcs (the world's ``walk_forward_left``/``_right``).
+
+    It walks straight while the ball is within ``aim_within_rad`` of straight ahead, arcs toward
+    it while within ``arc_within_rad``, and turns on the spot beyond. Not the evaluations'
+    yardstick: see docs/studies.md for what it is measured against.
+
+    Args:
+        arc_within_rad: Arc toward the ball while its bearing is within this, turn on the spot beyond.
+        aim_within_rad: Walk straight while the bearing is within this.
+    """
+
+    name = "arc_servo_oracle"
+
+    def __init__(self, *, arc_within_rad: float = ARC_WITHIN_RAD, aim_within_rad: float = AIM_WITHIN_RAD) -> None:
+        if not 0 < aim_within_rad <= arc_within_rad <= math.pi:
+            raise ValueError(f"need 0 < aim_within_rad <= arc_within_rad <= pi, got {aim_within_rad!r}, {arc_within_rad!r}")
+        super().__init__(aim_within_rad=aim_within_rad)
+        self.arc_within_rad = arc_within_rad
+
+    def choose(self, bearing_rad: float) -> Motion:
+        """The command for a bearing: straight, an arc, or a turn on the spot, toward the ball."""
+        if abs(bearing_rad) <= self.aim_within_rad:
+            return Motion.FORWARD
+        left = bearing_rad > 0
+        if abs(bearing_rad) <= self.arc_within_rad:
+            return Motion.FORWARD_LEFT if left else Motion.FORWARD_RIGHT
+        return Motion.LEFT if left else Motion.RIGHT

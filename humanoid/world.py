@@ -16,7 +16,7 @@ import numpy as np
 from humanoid._pybullet import pybullet as p
 
 from hfa.features import Feature
-from hfa.world import EnvStep, Focus, GroundTruth, GymEnvironment, Motion, Shape, Truth, Views, World
+from hfa.world import ARCS, LOCOMOTION, EnvStep, Focus, GroundTruth, GymEnvironment, Motion, Shape, Truth, Views, World
 from humanoid.field import BALL_RADIUS_M, START_POSES, Field, build_field, start_pose
 from humanoid.robot import Robot
 from humanoid.vision import Sighting, StereoVision
@@ -65,6 +65,11 @@ class HumanoidWorld(World, GroundTruth, GymEnvironment, Views):
     def features(self) -> tuple[Feature, ...]:
         """The vision features (see :mod:`humanoid.vision`)."""
         return self.vision.features
+
+    @property
+    def behaviors(self) -> tuple[str, ...]:
+        """The stock locomotion and the arcs (the gait walks while turning)."""
+        return LOCOMOTION + ARCS
 
     @property
     def time_s(self) -> float:

@@ -6,6 +6,9 @@ it drives, from the paper's three start poses:
 
 * ``ball-servo``: the 4-state automaton ``ball_servo`` (left, right, forwardL, forwardR over the
   ball's x and visibility).
+* ``ball-servo-arcs``: the same taught the same way as ``ball_servo_arcs``, whose forwardL and
+  forwardR walk on arcs toward the side the ball is seen on (a world that declares the arcs, the
+  humanoid; not shipped, measured in docs/studies.md).
 * ``approach-and-stop``: the paper's hierarchy. Phase 1 trains and saves ``approach`` (the same
   4-state servo); phase 2 trains ``approach_and_stop`` with the states ``approach`` (the saved
   automaton) and ``stop``, over the ball's size: approach until the ball is big enough, then stop.
@@ -35,6 +38,7 @@ from teleop.script import Episode, run
 from teleop.session import Session
 
 BALL_SERVO_STATES = {"left": "turn_left", "right": "turn_right", "forwardL": "walk_forward", "forwardR": "walk_forward"}
+BALL_SERVO_ARC_STATES = {**BALL_SERVO_STATES, "forwardL": "walk_forward_left", "forwardR": "walk_forward_right"}
 BALL_SERVO_FEATURES = ("ball_x", "ball_visible")
 """The ball's size is left out of the servo: it would let trees split on distance (docs/decisions.md)."""
 
@@ -65,11 +69,17 @@ def _play(session: Session, demonstrator, plan, on_tick) -> Session:
         session.close()
 
 
-def ball_servo(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None, reaction_s: float = 0.0) -> list[Session]:
+def ball_servo(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None, reaction_s: float = 0.0,
+               name: str = "ball_servo", states: Mapping[str, str] = BALL_SERVO_STATES) -> list[Session]:
     """Record the 4-state ball-servo automaton (``reaction_s``: the person's measured reaction time, compensated in the examples)."""
-    s = _session(world, spec, library, journal_dir, SERVO_PLAN[0], name="ball_servo", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES,
+    s = _session(world, spec, library, journal_dir, SERVO_PLAN[0], name=name, states=dict(states), features=BALL_SERVO_FEATURES,
                  reaction_s=reaction_s)
     return [_play(s, demonstrator, SERVO_PLAN, on_tick)]
+
+
+def ball_servo_arcs(world, spec, library, **kwargs: Any) -> list[Session]:
+    """Record ``ball_servo_arcs``: the ball servo whose forward states walk on arcs toward the ball's side."""
+    return ball_servo(world, spec, library, name="ball_servo_arcs", states=BALL_SERVO_ARC_STATES, **kwargs)
 
 
 def approach_and_stop(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None, reaction_s: float = 0.0) -> list[Session]:
@@ -126,7 +136,7 @@ def doorkey(world, spec, library, *, demonstrator=None, journal_dir=None, on_tic
     return [first, second]
 
 
-RECIPES: dict[str, Callable[..., list[Session]]] = {"ball-servo": ball_servo, "approach-and-stop": approach_and_stop,
+RECIPES: dict[str, Callable[..., list[Session]]] = {"ball-servo": ball_servo, "ball-servo-arcs": ball_servo_arcs, "approach-and-stop": approach_and_stop,
                                                     "monolithic-approach-and-stop": monolithic_approach_and_stop, "doorkey": doorkey}
 
 

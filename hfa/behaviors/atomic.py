@@ -125,6 +125,22 @@ class TurnRight(_Locomote):
 
 
 @register_atomic
+class WalkForwardLeft(_Locomote):
+    """Walk forward on an arc to the left (a body that walks while turning, :data:`hfa.world.ARCS`)."""
+
+    name = "walk_forward_left"
+    motion = Motion.FORWARD_LEFT
+
+
+@register_atomic
+class WalkForwardRight(_Locomote):
+    """Walk forward on an arc to the right (a body that walks while turning, :data:`hfa.world.ARCS`)."""
+
+    name = "walk_forward_right"
+    motion = Motion.FORWARD_RIGHT
+
+
+@register_atomic
 class Stop(_Locomote):
     """Stand still."""
 

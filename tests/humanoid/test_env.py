@@ -3,19 +3,29 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import humanoid  # noqa: F401  (registers humanoid/BallServo-v0)
+import humanoid  # noqa: F401  (registers humanoid/BallServo-v1 and v0)
 from humanoid.env import ACTIONS, BallServoEnv
 
 
 @pytest.fixture(scope="module")
 def env():
-    e = gym.make("humanoid/BallServo-v0", time_limit_s=1.0)
+    e = gym.make("humanoid/BallServo-v1", time_limit_s=1.0)
     yield e
     e.close()
 
 
 def test_the_registered_env_passes_the_gymnasium_checker(env):
     check_env(env.unwrapped, skip_render_check=True)
+
+
+def test_v1_adds_the_arcs_as_actions_4_and_5_and_v0_keeps_its_four():
+    assert ACTIONS[4:] == ("walk_forward_left", "walk_forward_right")
+    for version, n in (("v0", 4), ("v1", 6)):
+        e = gym.make(f"humanoid/BallServo-{version}")
+        try:
+            assert e.action_space.n == n and e.unwrapped.actions == ACTIONS[:n]
+        finally:
+            e.close()
 
 
 def test_an_episode_is_truncated_at_the_time_limit_and_is_reproducible(env):

@@ -59,13 +59,27 @@ def test_walking_goes_forward_and_turning_turns_the_right_way():
         p.disconnect(client)
 
 
-def test_a_short_soak_of_random_switches_does_not_fall():
+@pytest.mark.parametrize("motion, sign", [(Motion.FORWARD_LEFT, 1), (Motion.FORWARD_RIGHT, -1)])
+def test_an_arc_walks_forward_while_turning_the_right_way(motion, sign):
+    client, robot = _robot_on_plane(seed=0)
+    try:
+        robot.locomote(motion)
+        _run(client, robot, 5.0)
+        x, y, yaw = robot.base_pose()
+        # Started at the origin facing +x: an arc of about 0.1 m/s and 14 deg/s after the ramp.
+        assert 0.2 < x < 0.45 and 0.02 < sign * y < 0.2 and 0.5 < sign * yaw < 1.2, (x, y, yaw)
+        assert not robot.fallen()
+    finally:
+        p.disconnect(client)
+
+
+def test_a_short_soak_of_random_switches_among_all_motions_does_not_fall():
     client, robot = _robot_on_plane(seed=1)
     rng = np.random.default_rng(7)
     try:
         t = 0.0
         while t < 20.0:
-            robot.locomote(list(Motion)[rng.integers(4)])
+            robot.locomote(list(Motion)[rng.integers(len(Motion))])
             dwell = rng.uniform(0.5, 5.0)
             _run(client, robot, dwell)
             t += dwell

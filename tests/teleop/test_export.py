@@ -118,7 +118,7 @@ def test_a_humanoid_session_exports_as_ball_servo_episodes_matching_what_the_ses
     world.close()
     demonstration.write(tmp_path / "servo.json", demo)
     out = export_minari(tmp_path / "servo.json", out=tmp_path / "datasets")
-    assert (out["dataset_id"], out["episodes"], out["steps"], out["env_id"]) == ("hfa/servo-v0", 2, 34, "humanoid/BallServo-v0")
+    assert (out["dataset_id"], out["episodes"], out["steps"], out["env_id"]) == ("hfa/servo-v0", 2, 34, "humanoid/BallServo-v1")
     dataset = load(tmp_path / "datasets", "hfa/servo-v0", monkeypatch)
     actions = dataset.storage.metadata["hfa"]["actions"]
     assert [a["state"] for a in actions] == ["start", "left", "right", "forwardL", "forwardR", "done", "failed"]
@@ -156,7 +156,7 @@ def test_bad_input_is_refused_naming_the_value_and_nothing_is_written(tmp_path, 
     doc = json.loads((DEMOS / "ball-servo.json").read_text())
     doc["world"]["params"]["tick_s"] = 0.05
     (tmp_path / "fast.json").write_text(json.dumps(doc))
-    with pytest.raises(ExportError, match=r"fast.json: world .*humanoid/BallServo-v0 runs with tick_s=0.1; this world has tick_s=0.05"):
+    with pytest.raises(ExportError, match=r"fast.json: world .*humanoid/BallServo-v1 runs with tick_s=0.1; this world has tick_s=0.05"):
         export_minari(tmp_path / "fast.json", out=root)
     with pytest.raises(ExportError, match=r"--id: 'no spaces!' is not a Minari dataset id"):
         export_minari(DEMOS / "doorkey.json", out=root, dataset_id="no spaces!")
