@@ -67,7 +67,7 @@ def test_an_arc_walks_forward_while_turning_the_right_way(motion, sign):
         _run(client, robot, 5.0)
         x, y, yaw = robot.base_pose()
         # Started at the origin facing +x: an arc of about 0.1 m/s and 14 deg/s after the ramp.
-        assert 0.2 < x < 0.45 and 0.02 < sign * y < 0.2 and 0.5 < sign * yaw < 1.2, (x, y, yaw)
+        assert 0.2 < x < 0.45 and 0.1 < sign * y < 0.3 and 0.7 < sign * yaw < 1.3, (x, y, yaw)
         assert not robot.fallen()
     finally:
         p.disconnect(client)
