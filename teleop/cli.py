@@ -94,7 +94,8 @@ def _eval(args: argparse.Namespace) -> tuple[int, list[str]]:
         raise CommandError(f"--stop-band: expected MIN,MAX in metres, got {args.stop_band!r}")
     figures = evaluation.evaluate(args.library, args.name, world=spec, starts=worlds.parse_starts(args.starts), trials=args.trials,
                                   time_limit_s=args.time_limit, goal=args.goal, stop_band_m=band, seed=args.seed, n_jobs=args.jobs,
-                                  scheduler=args.scheduler, oracle=args.oracle, progress=True)
+                                  scheduler=args.scheduler, oracle=args.oracle,
+                                  oracle_controller=args.oracle_controller, progress=True)
     if args.out:
         figures["files"] = evaluation.write_results(figures, args.out)
     if args.json:
@@ -200,6 +201,9 @@ def add_eval_parser(subparsers) -> None:
     p.add_argument("--oracle", action=argparse.BooleanOptionalAction, default=None,
                    help="also run the privileged ground-truth controller and report median_time_ratio_to_oracle "
                         "(default: where the task has one, reaching the ball on the humanoid)")
+    p.add_argument("--oracle-controller", metavar="MODULE:CLASS",
+                   help="time this privileged controller as the oracle instead of the world's own "
+                        "(e.g. humanoid.oracle:ArcServoOracle, which may also walk on arcs)")
     p.add_argument("--out", help="directory for trials.json, trials.csv and time_to_reach.png")
     p.add_argument("--json", action="store_true", help="print one JSON object (without the per-trial list)")
     p.set_defaults(func=_eval)

@@ -139,14 +139,15 @@ def has_oracle(world: Mapping[str, Any], goal: str) -> bool:
 
 
 def oracle_times(world: Mapping[str, Any], starts: Sequence[Any], *, trials: int, seed: int = 0, time_limit_s: float = 120.0,
-                 n_jobs: int = -1, scheduler: str | None = None, progress: bool = True) -> dict[str, Any]:
+                 n_jobs: int = -1, scheduler: str | None = None, progress: bool = True, controller: str | None = None) -> dict[str, Any]:
     """PRIVILEGED: the median time per start of the ground-truth controller the world registers
-    (the humanoid's :class:`humanoid.oracle.BallServoOracle`).
+    (the humanoid's :class:`humanoid.oracle.BallServoOracle`), or of ``controller`` (``"module:Class"``,
+    e.g. ``humanoid.oracle:ArcServoOracle``) in its place.
 
     It does not look through the cameras, so in a world whose only noise is the camera's its
     trials are one run, and one trial per start is run.
     """
-    controller = registry.spec(world["id"]).oracle
+    controller = controller or registry.spec(world["id"]).oracle
     if not controller:
         raise ValueError(f"world {world['id']} registers no oracle (a ground-truth controller to compare with)")
     n = 1 if worlds.identical_trials(world, sees=False) else trials
@@ -177,13 +178,14 @@ def add_oracle_ratios(figures: dict[str, Any], oracle: Mapping[str, Any]) -> Non
 def evaluate(library: str, name: str, *, world: Mapping[str, Any], starts: Sequence[Any] = (1, 2, 3), trials: int = 10,
              time_limit_s: float = 120.0, goal: str = "reach", stop_band_m: tuple[float, float] = STOP_BAND_M,
              seed: int = 0, n_jobs: int = -1, scheduler: str | None = None, oracle: bool | None = None,
-             progress: bool = True) -> dict[str, Any]:
+             oracle_controller: str | None = None, progress: bool = True) -> dict[str, Any]:
     """Run ``trials`` seeded trials from each start (see :func:`run_episode`); returns the figures and every trial.
 
     Trial ``i`` from every start uses seed ``seed + i``. In a world where every trial from a start
     would be the same run (:func:`teleop.worlds.identical_trials`), one trial per start is run and
     the figures say so (``identical_trials``, ``trials_requested``). ``oracle`` (default: where the
-    task has one, :func:`has_oracle`) adds the ground-truth controller's times and the ratios to them.
+    task has one, :func:`has_oracle`) adds the ground-truth controller's times and the ratios to them;
+    ``oracle_controller`` times another privileged controller in its place (see :func:`oracle_times`).
     """
     if goal not in GOALS:
         raise ValueError(f"goal must be one of {GOALS}, got {goal!r}")
@@ -199,6 +201,13 @@ def evaluate(library: str, name: str, *, world: Mapping[str, Any], starts: Seque
     oracle = has_oracle(world, goal) if oracle is None else oracle
     if oracle and not has_oracle(world, goal):
         raise ValueError(f"no oracle for goal {goal!r} in {world['id']} (only for reaching the goal, in worlds that register one)")
+    if oracle_controller is not None:
+        if not oracle:
+            raise ValueError("an oracle controller was given, but the oracle is off")
+        try:
+            registry.load(oracle_controller)
+        except (ImportError, AttributeError, ValueError) as exc:
+            raise ValueError(f"oracle controller {oracle_controller!r}: cannot load it ({exc})") from None
     automaton = Library(library).load(name)  # fail before starting workers
     identical = worlds.identical_trials(world)
     n = 1 if identical else trials
@@ -213,7 +222,7 @@ def evaluate(library: str, name: str, *, world: Mapping[str, Any], starts: Seque
                "trials": rows}
     if oracle:
         add_oracle_ratios(figures, oracle_times(world, starts, trials=n, seed=seed, time_limit_s=time_limit_s, n_jobs=n_jobs,
-                                                scheduler=scheduler, progress=progress))
+                                                scheduler=scheduler, progress=progress, controller=oracle_controller))
     figures["wall_time_s"] = round(time.perf_counter() - t0, 2)
     return figures
 

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from teleop import demonstration, worlds
-from teleop.evaluation import evaluate, identical_note
+from teleop.evaluation import evaluate, identical_note, oracle_times
 
 DEMO = Path(__file__).parents[2] / "demos" / "ball-servo.json"
 
@@ -57,3 +57,16 @@ def test_the_default_evaluation_is_noisy_and_gives_ratios_to_the_oracle(library)
     assert figures["median_time_ratio_to_oracle"] == stats["median_time_ratio_to_oracle"] and 0.8 < stats["median_time_ratio_to_oracle"] < 2
     with pytest.raises(ValueError, match="no oracle for goal 'stop'"):
         evaluate(library, "ball_servo", world=world, starts=[3], goal="stop", oracle=True)
+
+
+@pytest.mark.humanoid
+def test_another_privileged_controller_can_be_the_oracle(library):
+    world = worlds.evaluation_spec({"kind": "humanoid", "params": {}})
+    arcs = oracle_times(world, [3], trials=2, n_jobs=1, progress=False, controller="humanoid.oracle:ArcServoOracle")
+    default = oracle_times(world, [3], trials=2, n_jobs=1, progress=False)
+    assert (arcs["controller"], default["controller"]) == ("humanoid.oracle.ArcServoOracle", "humanoid.oracle.BallServoOracle")
+    assert arcs["privileged"] is True and arcs["per_start"]["3"]["median_time_s"] < default["per_start"]["3"]["median_time_s"]
+    with pytest.raises(ValueError, match="cannot load it"):
+        evaluate(library, "ball_servo", world=world, starts=[3], oracle_controller="humanoid.oracle:NoSuchOracle")
+    with pytest.raises(ValueError, match="the oracle is off"):
+        evaluate(library, "ball_servo", world=world, starts=[3], oracle=False, oracle_controller="humanoid.oracle:ArcServoOracle")
