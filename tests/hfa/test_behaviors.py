@@ -95,7 +95,8 @@ def test_check_behaviour_catches_a_behaviour_that_ignores_the_contract():
 
 
 @pytest.mark.parametrize("name, motion", [("walk_forward", Motion.FORWARD), ("turn_left", Motion.LEFT),
-                                          ("turn_right", Motion.RIGHT), ("stop", Motion.STOP)])
+                                          ("turn_right", Motion.RIGHT), ("stop", Motion.STOP),
+                                          ("walk_forward_left", Motion.FORWARD_LEFT), ("walk_forward_right", Motion.FORWARD_RIGHT)])
 def test_locomotion_commands_the_body_on_start_and_pulse_and_stops_it_on_stop(name, motion):
     world = ScriptedWorld()
     b = make_atomic(name)

@@ -70,6 +70,9 @@ def test_motions_move_and_turn_the_robot():
     assert (w.x, w.y, w.yaw) == before and w.time_s == pytest.approx(1.4)
     w.reset(options={"pose": (0.1, 0.0, 0.0)})
     assert w.reached()
+    with pytest.raises(ValueError, match="does not walk on arcs"):
+        w.body.locomote(Motion.FORWARD_LEFT)
+    assert "walk_forward_left" not in w.behaviors
 
 
 @pytest.mark.parametrize("name", ToyWorld().behaviors)

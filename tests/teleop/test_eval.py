@@ -88,3 +88,10 @@ def test_the_stop_goal_counts_standing_still_short_of_the_ball(tmp_path, capsys)
     assert json.loads(capsys.readouterr().out)["success_rate"] < 1.0
     assert main(args + ["--time-limit", "30"]) == 0  # it never reaches the ball: it stops short
     assert json.loads(capsys.readouterr().out)["success_rate"] == 0.0
+
+
+def test_the_arc_recipe_needs_a_world_that_walks_on_arcs(tmp_path):
+    from teleop import SessionError
+
+    with pytest.raises(SessionError, match=r"the world's body cannot perform them"):
+        record("ball-servo-arcs", world={"kind": "toy", "params": {}}, library=tmp_path / "library.json")
