@@ -201,7 +201,10 @@ class AutonoMouse:
         self.motions = motions
 
     def locomote(self, motion: Motion) -> None:
-        self.command = self.motions[Motion(motion)]
+        motion = Motion(motion)
+        if motion not in self.motions:  # the arcs: no motor code of the book walks on them
+            raise ValueError(f"the AutonoMouse has no motor command for {motion.value!r}; its motions: {', '.join(m.value for m in self.motions)}")
+        self.command = self.motions[motion]
 
     def drive(self, command: int | None) -> None:
         self.wheels(command)  # validates

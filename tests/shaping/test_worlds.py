@@ -11,13 +11,14 @@ from shaping.forgetful import ForgetfulWorld, RailWorld
 from shaping.worlds import (ChaseEscapeWorld, ChaseFeedEscapeWorld, ChaseWorld, FindHiddenWorld, SearchWorld,
                             sonar_reading)
 
+FOUR = (Motion.FORWARD, Motion.LEFT, Motion.RIGHT, Motion.STOP)
 STILL_LIGHT = (1.0, 1.0, 0.0, 0.0)  # a light at (1, 1) that does not move
 
 
 def check_world(world: World, *, seed: int = 3, n_ticks: int = 25) -> None:
     """The world contract: declared features match observations (a parameterised feature is
     measured for every target), seeded resets repeat, the clock advances by ``tick_s``, and every
-    locomotion command is accepted by the body."""
+    locomotion command but the arcs is accepted by the body, and the arcs are refused."""
     names = [f.name for f in world.features]
     assert len(names) == len(set(names))
     plain = tuple(f for f in world.features if not f.parameters)
@@ -26,7 +27,7 @@ def check_world(world: World, *, seed: int = 3, n_ticks: int = 25) -> None:
         world.reset(seed=seed)
         assert world.time_s == 0.0
         trace = []
-        for i, motion in zip(range(n_ticks), [*Motion] * n_ticks):
+        for i, motion in zip(range(n_ticks), [*FOUR] * n_ticks):
             check_vector(plain, world.observe())
             for feature in (f for f in world.features if f.parameters):
                 for target in world.targets:
@@ -37,6 +38,9 @@ def check_world(world: World, *, seed: int = 3, n_ticks: int = 25) -> None:
             assert world.time_s == pytest.approx((i + 1) * world.tick_s)
         runs.append(trace)
     assert runs[0] == runs[1]
+    for arc in (Motion.FORWARD_LEFT, Motion.FORWARD_RIGHT):
+        with pytest.raises(ValueError, match="no motor command for"):
+            world.body.locomote(arc)
     with pytest.raises(ValueError, match="unknown options"):
         world.reset(seed=0, options={"no-such-option": 1})
 
