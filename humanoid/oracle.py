@@ -8,6 +8,11 @@ when the bearing drifts beyond ``turn_beyond_rad``. Its time to reach the ball i
 can do from a start pose; an evaluation reports a learned automaton's median time as a ratio to
 it (``median_time_ratio_to_oracle``). No learned behaviour can see what it sees, so it is marked
 privileged wherever it appears: its class attribute, evaluation results, and documents.
+
+:class:`ArcServoOracle` may also walk on arcs (8 % faster over the study poses); it is the
+yardstick of automata that use the arcs (``hfa eval --oracle-controller
+humanoid.oracle:ArcServoOracle``), not the evaluations' default, so that every ratio reported for
+the four-motion automata stays comparable.
 """
 
 from __future__ import annotations
@@ -76,14 +81,14 @@ class BallServoOracle(Behavior):
 
 
 ARC_WITHIN_RAD = math.radians(60.0)
+"""The fastest of 30, 45, 60, 90 and 180 degrees over the eight study poses (docs/studies.md)."""
 
 
 class ArcServoOracle(BallServoOracle):
     """PRIVILEGED ground-truth ball servoing that may also walk on arcs (the world's ``walk_forward_left``/``_right``).
 
     It walks straight while the ball is within ``aim_within_rad`` of straight ahead, arcs toward
-    it while within ``arc_within_rad``, and turns on the spot beyond. Not the evaluations'
-    yardstick: see docs/studies.md for what it is measured against.
+    it while within ``arc_within_rad``, and turns on the spot beyond.
 
     Args:
         arc_within_rad: Arc toward the ball while its bearing is within this, turn on the spot beyond.
