@@ -168,11 +168,17 @@ def _entry_point(value: str | Callable[..., Any], what: str) -> str:
 
 
 def load(entry_point: str) -> Any:
-    """The object a ``"module:callable"`` entry point names (its module imported now)."""
-    module, _, attr = entry_point.partition(":")
-    found: Any = importlib.import_module(module)
-    for part in attr.split("."):
-        found = getattr(found, part)
+    """The object a ``"module:callable"`` entry point names (its module imported now).
+
+    Raises RegistryError naming the entry point when it is malformed, its module is missing or lacks the name.
+    """
+    module, _, attr = _entry_point(entry_point, "an entry point").partition(":")
+    try:
+        found: Any = importlib.import_module(module)
+        for part in attr.split("."):
+            found = getattr(found, part)
+    except (ImportError, AttributeError) as exc:
+        raise RegistryError(f"cannot load {entry_point!r}: {exc}") from None
     return found
 
 

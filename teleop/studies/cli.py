@@ -16,8 +16,8 @@ from teleop.studies import hierarchy, novices, report
 def _novices(args: argparse.Namespace) -> tuple[int, list[str]]:
     figures = novices.novices(n_demonstrators=args.demonstrators, minutes=args.minutes, starts=worlds.parse_starts(args.starts),
                               trials=args.trials, time_limit_s=args.time_limit, seed=args.seed, world_params=parse_params(args.param),
-                              learner=parse_params(args.learner, "--learner", words=(CV,)), compensate=args.compensate, cloning=args.cloning, n_jobs=args.jobs,
-                              scheduler=args.scheduler,
+                              learner=parse_params(args.learner, "--learner", words=(CV,)), compensate=args.compensate, cloning=args.cloning, arcs=args.arcs,
+                              oracle_controller=args.oracle_controller, n_jobs=args.jobs, scheduler=args.scheduler,
                               progress=True)
     if args.out:
         figures["files"] = report.write_novices(figures, args.out)
@@ -62,6 +62,10 @@ def add_parser(subparsers) -> None:
                         "(pruning chosen by cross-validation)")
     p.add_argument("--cloning", action=argparse.BooleanOptionalAction, default=True,
                    help="also evaluate behaviour cloning (stateless tree, MLP) on the same examples (default: yes)")
+    p.add_argument("--arcs", action=argparse.BooleanOptionalAction, default=False,
+                   help="forwardL and forwardR walk on arcs toward the ball's side (default: no, straight as in the paper)")
+    p.add_argument("--oracle-controller", metavar="MODULE:CLASS",
+                   help="time another privileged controller as the oracle, e.g. humanoid.oracle:ArcServoOracle for --arcs")
     p.set_defaults(func=_novices)
     p = sub.add_parser("hierarchy", help="approach-and-stop as a hierarchy against one monolithic automaton")
     _common(p, starts="1,2,3", trials=5, time_limit=90.0)

@@ -31,7 +31,7 @@ from hfa.runner import on_cluster, run_trials
 from teleop import worlds
 from teleop.demonstrators import SimulatedNovice, SkillProfile
 from teleop.evaluation import add_oracle_ratios, oracle_times, run_trials_from, summarize
-from teleop.recording import BALL_SERVO_FEATURES, BALL_SERVO_STATES
+from teleop.recording import BALL_SERVO_ARC_STATES, BALL_SERVO_FEATURES, BALL_SERVO_STATES
 from teleop.script import Episode, run
 from teleop.session import Session
 from teleop.studies.cloning import CLONES
@@ -97,10 +97,11 @@ def _n_directives(session: Session) -> int:
 
 
 def teach(demonstrator: SimulatedNovice, *, world: Mapping[str, Any], budget_s: float, seed: int = 0,
-          learner: Mapping[str, Any] | None = None, reaction_s: float = 0.0, library: str | Path) -> dict[str, Any]:
+          learner: Mapping[str, Any] | None = None, reaction_s: float = 0.0, arcs: bool = False, library: str | Path) -> dict[str, Any]:
     """One person teaches ``ball_servo`` within ``budget_s`` of simulated time; returns the saved automaton and the counts.
 
-    ``reaction_s``: the reaction time the session compensates in the examples (0: none).
+    ``reaction_s``: the reaction time the session compensates in the examples (0: none). ``arcs``: forwardL and
+    forwardR walk on arcs toward the ball's side (``walk_forward_left/right``) instead of straight.
     """
     plan: list[Episode] = []
     starts = [*TRAINING_STARTS, *(TEST_STARTS * 100)]
@@ -116,7 +117,7 @@ def teach(demonstrator: SimulatedNovice, *, world: Mapping[str, Any], budget_s: 
                                 time_limit_s=min(EPISODE_S, left)))
             if session is None:
                 session = Session(w, library=library, seed=plan[0].seed, start=plan[0].start, world_spec=world, name="ball_servo",
-                                  states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES, learner=learner, reaction_s=reaction_s)
+                                  states=BALL_SERVO_ARC_STATES if arcs else BALL_SERVO_STATES, features=BALL_SERVO_FEATURES, learner=learner, reaction_s=reaction_s)
             before = _n_directives(session)
             run(session, demonstrator, plan, save=False)
             used_s += session.world.time_s
@@ -134,11 +135,11 @@ def teach(demonstrator: SimulatedNovice, *, world: Mapping[str, Any], budget_s: 
 
 
 def _teach_trial(index: int, *, study_seed: int, world: Mapping[str, Any], budget_s: float, learner: Mapping[str, Any] | None,
-                 n: int, compensate: bool) -> dict[str, Any]:
+                 n: int, compensate: bool, arcs: bool) -> dict[str, Any]:
     person = demonstrators(n, seed=study_seed)[index]
     reaction_s = measured_reaction_s(person) if compensate else 0.0
     with tempfile.TemporaryDirectory() as tmp:
-        return {**teach(person, world=world, budget_s=budget_s, seed=person.seed, learner=learner, reaction_s=reaction_s,
+        return {**teach(person, world=world, budget_s=budget_s, seed=person.seed, learner=learner, reaction_s=reaction_s, arcs=arcs,
                         library=Path(tmp) / "library.json"), "compensated_reaction_s": reaction_s}
 
 
@@ -152,8 +153,8 @@ def _figures(rows: Sequence[Mapping[str, Any]], starts: Sequence[Any], oracle: M
 
 def novices(*, n_demonstrators: int = 5, minutes: float = 5.0, starts: Sequence[Any] = STUDY_STARTS, trials: int = 10,
             time_limit_s: float = 90.0, seed: int = 0, world_params: Mapping[str, Any] | None = None,
-            learner: Mapping[str, Any] | None = None, compensate: bool = False, cloning: bool = True, n_jobs: int = -1,
-            scheduler: str | None = None, progress: bool = True) -> dict[str, Any]:
+            learner: Mapping[str, Any] | None = None, compensate: bool = False, cloning: bool = True, arcs: bool = False,
+            oracle_controller: str | None = None, n_jobs: int = -1, scheduler: str | None = None, progress: bool = True) -> dict[str, Any]:
     """Run the study; returns its figures (every trial included under ``trials`` of each method).
 
     Args:
@@ -166,6 +167,9 @@ def novices(*, n_demonstrators: int = 5, minutes: float = 5.0, starts: Sequence[
         learner: Transition-learner parameters for the sessions (``min_samples_leaf``, ``ccp_alpha``, ...).
         compensate: Each session compensates the person's measured reaction time in the examples.
         cloning: Also evaluate behaviour cloning (stateless tree, MLP) on each demonstrator's examples.
+        arcs: The forward states walk on arcs (see :func:`teach`).
+        oracle_controller: Another privileged controller (``"module:Class"``) to time as the oracle, e.g.
+            ``humanoid.oracle:ArcServoOracle``, the yardstick for automata that arc.
     """
     if not 0 < minutes <= 60:
         raise ValueError(f"--minutes must be in (0, 60], got {minutes!r}")
@@ -176,10 +180,12 @@ def novices(*, n_demonstrators: int = 5, minutes: float = 5.0, starts: Sequence[
     people, world, starts = study_setup(n_demonstrators, starts, trials, time_limit_s, seed, world_params)
     t0 = time.perf_counter()
     with on_cluster(scheduler):
+        # The oracle first: a bad --oracle-controller is refused before anyone teaches.
+        oracle = oracle_times(world, starts, trials=trials, seed=seed, time_limit_s=time_limit_s, controller=oracle_controller,
+                              n_jobs=n_jobs, progress=progress)
         taught = run_trials(_teach_trial, n_demonstrators, seed=0, n_jobs=n_jobs, progress=progress, description="teaching",
                             study_seed=seed, world=world, budget_s=minutes * 60.0, learner=dict(learner) if learner else None,
-                            n=n_demonstrators, compensate=compensate)
-        oracle = oracle_times(world, starts, trials=trials, seed=seed, time_limit_s=time_limit_s, n_jobs=n_jobs, progress=progress)
+                            n=n_demonstrators, compensate=compensate, arcs=arcs)
         per_person = []
         for i, (person, t) in enumerate(zip(people, taught)):
             methods = {"hfa": t["automaton"]}
@@ -201,5 +207,5 @@ def novices(*, n_demonstrators: int = 5, minutes: float = 5.0, starts: Sequence[
     return {"study": "novices", "n_demonstrators": n_demonstrators, "k_succeeded": k, "success_threshold": SUCCESS_RATE,
             "goal_met": k == n_demonstrators and n_demonstrators >= 5 and all(r <= 1.2 for r in ratios) and len(ratios) == k,
             "minutes_budget": minutes, "world": world, "starts": [worlds.start_label(s) for s in starts], "trials_per_start": trials,
-            "time_limit_s": time_limit_s, "seed": seed, "learner": dict(learner or {}), "compensate": compensate, "oracle": oracle,
+            "time_limit_s": time_limit_s, "seed": seed, "learner": dict(learner or {}), "compensate": compensate, "arcs": arcs, "oracle": oracle,
             "demonstrators": per_person, "wall_time_s": round(time.perf_counter() - t0, 1)}

@@ -111,3 +111,10 @@ def test_command_line_parameters_are_json_or_one_of_the_words_given():
         registry.parse_params(["ccp_alpha=auto"], "--learner", words=("cv",))
     with pytest.raises(RegistryError, match="is not a JSON value"):
         registry.parse_params(["ccp_alpha=cv"], "--learner")
+
+
+def test_a_bad_entry_point_is_one_error_naming_it():
+    for bad, says in [("nosuch.mod:Thing", "No module named 'nosuch'"), ("hfa.registry:nosuch", "has no attribute 'nosuch'"),
+                      ("no colon", "must be 'module:callable'")]:
+        with pytest.raises(RegistryError, match=says):
+            registry.load(bad)

@@ -33,6 +33,23 @@ def test_a_short_novices_study(tmp_path, capsys):
         assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_novices_teaching_arcs_are_timed_against_the_arc_oracle(tmp_path, capsys):
+    from hfa.cli import main
+
+    assert main(["study", "novices", "--demonstrators", "1", "--minutes", "0.5", "--starts", "1", "--trials", "1",
+                 "--time-limit", "40", "--arcs", "--oracle-controller", "humanoid.oracle:ArcServoOracle", "--no-cloning",
+                 "--jobs", "1", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out)
+    assert figures["arcs"] is True and figures["oracle"]["controller"] == "humanoid.oracle.ArcServoOracle"
+    assert set(figures["demonstrators"][0]["methods"]) == {"hfa"}
+    from teleop.studies import novices
+
+    person = novices.demonstrators(1)[0]
+    taught = novices.teach(person, world=figures["world"], budget_s=12.0, seed=person.seed, arcs=True, library=tmp_path / "lib.json")
+    states = taught["automaton"].states
+    assert (states["forwardL"].behavior.name, states["forwardR"].behavior.name) == ("walk_forward_left", "walk_forward_right")
+
+
 def test_a_short_hierarchy_study(tmp_path, capsys):
     from hfa.cli import main
 
@@ -64,5 +81,7 @@ def test_bad_study_input_is_one_line(capsys):
     assert "--learner: tree parameter ccp_alpha=2 is out of range" in capsys.readouterr().err
     assert main(["study", "novices", "--learner", "ccp_alpha=auto"]) == 1
     assert "--learner ccp_alpha: 'auto' is not a JSON value" in capsys.readouterr().err
+    assert main(["study", "novices", "--oracle-controller", "nosuch.mod:Thing"]) == 1
+    assert "cannot load 'nosuch.mod:Thing': No module named 'nosuch'" in capsys.readouterr().err
     assert main(["study", "hierarchy", "--starts", "7"]) == 1
     assert "pose number must be one of [1, 2, 3], got 7" in capsys.readouterr().err
