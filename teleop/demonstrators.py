@@ -44,6 +44,13 @@ def _seen(session, reaction_s: float) -> dict[str, Any]:
     return session.observation(max(0, round(reaction_s / session.tick_s)))
 
 
+def _waits(session, patient: bool | Collection[str], want: str, reaction_s: float) -> bool:
+    """Whether a ``patient`` teacher (see :class:`ExpertDemonstrator`) holds back the press of ``want``:
+    the view it decided from, ``reaction_s`` old, is not newer than its last press."""
+    waits = patient is True or bool({want, session.state} & set(patient or ()))
+    return waits and session.tick - round(reaction_s / session.tick_s) <= session.last_directive_tick
+
+
 def _check_delay(reaction_s: float) -> None:
     if isinstance(reaction_s, bool) or not isinstance(reaction_s, (int, float)) or not 0 <= reaction_s <= 5:
         raise ValueError(f"reaction_s must be a number of seconds in [0, 5], got {reaction_s!r}")
@@ -70,10 +77,7 @@ class ExpertDemonstrator:
 
     def act(self, session) -> str | None:
         want = self.protocol.choose(session.state, _seen(session, self.reaction_s))
-        if want == session.state:
-            return None
-        waits = self.patient is True or bool({want, session.state} & set(self.patient or ()))
-        if waits and session.tick - round(self.reaction_s / session.tick_s) <= session.last_directive_tick:
+        if want == session.state or _waits(session, self.patient, want, self.reaction_s):
             return None
         return want
 
@@ -184,9 +188,12 @@ class SimulatedNovice:
     Args:
         profile: The person's skills.
         seed: Seed of the reaction times and mistakes.
+        rule: Decide by this ``choose(current, features)`` protocol instead of the servo protocol
+            (see :meth:`deciding_by`).
+        patient: As for :class:`ExpertDemonstrator`, judged on the view of each drawn reaction time.
     """
 
-    def __init__(self, profile: SkillProfile, *, seed: int = 0) -> None:
+    def __init__(self, profile: SkillProfile, *, seed: int = 0, rule=None, patient: bool | Collection[str] = False) -> None:
         if not isinstance(profile, SkillProfile):
             raise TypeError(f"profile must be a SkillProfile, got {type(profile).__name__}")
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
@@ -195,6 +202,14 @@ class SimulatedNovice:
         self.seed = seed
         self.protocol = ForwardLRDemonstrator(turn_beyond_px=profile.turn_beyond_px,
                                               stop_turning_within_px=profile.stop_turning_within_px)
+        self.rule = rule
+        self.patient = patient
+
+    def deciding_by(self, rule, *, patient: bool | Collection[str] = False) -> SimulatedNovice:
+        """This person (the same profile and seed: reaction times, late and wrong presses) deciding by
+        ``rule``, e.g. the stop rule over ``self`` as its servo, which keeps the overshooting turns:
+        the same person teaching a hierarchy's top level or a monolithic automaton."""
+        return SimulatedNovice(self.profile, seed=self.seed, rule=rule, patient=patient)
 
     @property
     def reaction_s(self) -> float:
@@ -202,7 +217,9 @@ class SimulatedNovice:
         return self.profile.reaction_median_s
 
     def choose(self, current: str, features: Mapping[str, Any]) -> str:
-        """The state this person wants, from what they saw (the protocol, with overshooting turns)."""
+        """The state this person wants, from what they saw (the rule, or the protocol with overshooting turns)."""
+        if self.rule is not None:
+            return self.rule.choose(current, features)
         overshoot = self.profile.overshoot_px
         if overshoot > 0 and current in ("left", "right") and features["ball_visible"]:
             offset = features["ball_x"] - CENTRE_PX
@@ -218,8 +235,9 @@ class SimulatedNovice:
     def act(self, session) -> str | None:
         rng = np.random.default_rng([self.seed, session.episode, session.tick])
         prof = self.profile
-        want = self.choose(session.state, _seen(session, self.reaction_time(rng)))
-        if want == session.state:
+        reaction_s = self.reaction_time(rng)
+        want = self.choose(session.state, _seen(session, reaction_s))
+        if want == session.state or _waits(session, self.patient, want, reaction_s):
             return None
         errors = prof.late_rate + prof.wrong_rate
         return _err(rng, session, want, error_rate=errors, wrong_share=prof.wrong_rate / errors if errors else 0.0)

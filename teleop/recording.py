@@ -15,9 +15,11 @@ it drives, from the paper's three start poses:
   How big is the world's own stop teacher's to say (its camera), registered with the world id
   (``hfa.registry.demonstrator(id, "stop_when_big")``), so a world without one has no such recipe.
 * ``monolithic-approach-and-stop``: the same task as one 5-state automaton over the episodes of
-  both hierarchy phases (the paper's comparison; not shipped). A novice's mistakes apply to the
-  servo phase only; the stop rule is always the expert's, patient (it presses into or out of stop only
-  on what it saw after its last press: the ball's size jumps around the stop threshold).
+  both hierarchy phases (the paper's comparison; not shipped). By default a novice's mistakes apply to the
+  servo phase only and the stop rule is the expert's, patient (it presses into or out of stop only
+  on what it saw after its last press: the ball's size jumps around the stop threshold); with
+  ``teacher="person"`` a :class:`~teleop.demonstrators.SimulatedNovice` teaches the stop rule
+  itself, as patient, with its own reaction times and mistakes.
 * ``doorkey`` (world ``hfa/DoorKey-v0``): phase 1 teaches the parameterised ``go_to(target)``
   once, over episodes bound in turn to the key, the door and the goal; phase 2 teaches ``doorkey``
   with go_to(key), pickup, go_to(door), toggle, go_to(goal) and forward (see
@@ -32,7 +34,7 @@ from typing import Any, Callable, Mapping
 
 from hfa import registry
 from teleop import demonstration, worlds
-from teleop.demonstrators import ExpertDemonstrator, NoviceDemonstrator, VectorDemonstrator
+from teleop.demonstrators import ExpertDemonstrator, NoviceDemonstrator, SimulatedNovice, VectorDemonstrator
 from teleop.journal import Journal
 from teleop.script import Episode, run
 from teleop.session import Session
@@ -82,15 +84,32 @@ def ball_servo_arcs(world, spec, library, **kwargs: Any) -> list[Session]:
     return ball_servo(world, spec, library, name="ball_servo_arcs", states=BALL_SERVO_ARC_STATES, **kwargs)
 
 
-def approach_and_stop(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None, reaction_s: float = 0.0) -> list[Session]:
+TEACHERS = ("faultless", "person")
+"""Who teaches by the stop rule: a faultless expert at the person's median reaction time, or the person, mistakes and all."""
+
+
+def _stop_teacher(demonstrator, rule, *, patient, teacher: str):
+    """The teacher of ``rule`` (the stop rule) for a recipe whose servo ``demonstrator`` teaches."""
+    if teacher == "faultless":
+        return ExpertDemonstrator(protocol=rule, reaction_s=demonstrator.reaction_s, patient=patient)
+    if teacher != "person":
+        raise ValueError(f"teacher must be one of {list(TEACHERS)}, got {teacher!r}")
+    if not isinstance(demonstrator, SimulatedNovice):
+        raise TypeError(f"teacher 'person' needs a SimulatedNovice demonstrator, got {type(demonstrator).__name__}")
+    return demonstrator.deciding_by(rule, patient=patient)
+
+
+def approach_and_stop(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None, reaction_s: float = 0.0,
+                      teacher: str = "faultless") -> list[Session]:
     """Record "approach" (taught by ``demonstrator``), then "approach until the ball is big enough, then stop" on top of it
-    (``reaction_s``: the person's measured reaction time, compensated in both phases' examples)."""
+    (``reaction_s``: the person's measured reaction time, compensated in both phases' examples; ``teacher``: who teaches
+    the top level, one of :data:`TEACHERS`)."""
     first = _session(world, spec, library, journal_dir, APPROACH_PLAN[0], name="approach", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES,
                      reaction_s=reaction_s)
     _play(first, demonstrator, APPROACH_PLAN, on_tick)
     second = _session(world, spec, library, journal_dir, STOP_PLAN[0], name="approach_and_stop",
                       states={"approach": {"automaton": "approach"}, "stop": "stop"}, features=("ball_size", "ball_visible"), reaction_s=reaction_s)
-    stopper = ExpertDemonstrator(protocol=registry.demonstrator(spec["id"], "stop_when_big"), reaction_s=demonstrator.reaction_s, patient=True)
+    stopper = _stop_teacher(demonstrator, registry.demonstrator(spec["id"], "stop_when_big"), patient=True, teacher=teacher)
     _play(second, stopper, STOP_PLAN, on_tick)
     return [first, second]
 
@@ -104,15 +123,16 @@ def describe(demonstrator) -> str:
 
 
 def monolithic_approach_and_stop(world, spec, library, *, demonstrator, journal_dir=None, on_tick=None,
-                                 reaction_s: float = 0.0) -> list[Session]:
+                                 reaction_s: float = 0.0, teacher: str = "faultless") -> list[Session]:
     """The same task as one automaton (left, right, forwardL, forwardR, stop over x, visibility and size),
-    taught over the hierarchy's episodes: the paper's comparison (variant a); ``reaction_s`` as for the hierarchy."""
+    taught over the hierarchy's episodes: the paper's comparison (variant a); ``reaction_s`` as for the hierarchy.
+    ``teacher`` "person": the person decides by the stop rule over their own servo choice (overshooting turns included)."""
     s = _session(world, spec, library, journal_dir, SERVO_PLAN[0], name="approach_and_stop_flat",
                  states={**BALL_SERVO_STATES, "stop": "stop"}, features=(*BALL_SERVO_FEATURES, "ball_size"), reaction_s=reaction_s)
-    teacher = ExpertDemonstrator(protocol=registry.demonstrator(spec["id"], "stop_when_big", servo=demonstrator.protocol),
-                                 reaction_s=demonstrator.reaction_s, patient={"stop"})
+    servo = demonstrator if teacher == "person" else demonstrator.protocol
+    rule = registry.demonstrator(spec["id"], "stop_when_big", servo=servo)
     plan = [Episode(seed=e.seed, start=e.start, test=e.test, end_state="stop", time_limit_s=45.0) for e in APPROACH_PLAN + STOP_PLAN]
-    return [_play(s, teacher, plan, on_tick)]
+    return [_play(s, _stop_teacher(demonstrator, rule, patient={"stop"}, teacher=teacher), plan, on_tick)]
 
 
 def doorkey(world, spec, library, *, demonstrator=None, journal_dir=None, on_tick=None) -> list[Session]:

@@ -7,7 +7,7 @@ import json
 
 from hfa.learners.tree import CV
 from hfa.registry import parse_params
-from teleop import worlds
+from teleop import recording, worlds
 from teleop.cli import add_cluster_arguments, checked_command
 from teleop.studies import hierarchy, novices, report
 
@@ -28,7 +28,7 @@ def _novices(args: argparse.Namespace) -> tuple[int, list[str]]:
 def _hierarchy(args: argparse.Namespace) -> tuple[int, list[str]]:
     figures = hierarchy.hierarchy(n_demonstrators=args.demonstrators, starts=worlds.parse_starts(args.starts), trials=args.trials,
                                   time_limit_s=args.time_limit, seed=args.seed, world_params=parse_params(args.param),
-                                  compensate=args.compensate, n_jobs=args.jobs, scheduler=args.scheduler, progress=True)
+                                  compensate=args.compensate, teacher=args.teacher, n_jobs=args.jobs, scheduler=args.scheduler, progress=True)
     if args.out:
         figures["files"] = report.write_hierarchy(figures, args.out)
     return 0, [json.dumps(report.without_trials(figures))] if args.json else report.hierarchy_lines(figures)
@@ -69,4 +69,7 @@ def add_parser(subparsers) -> None:
     p.set_defaults(func=_novices)
     p = sub.add_parser("hierarchy", help="approach-and-stop as a hierarchy against one monolithic automaton")
     _common(p, starts="1,2,3", trials=5, time_limit=90.0)
+    p.add_argument("--teacher", choices=recording.TEACHERS, default="faultless",
+                   help="who teaches the top level and the monolithic automaton by the stop rule: a faultless expert at the person's "
+                        "reaction time (default) or the person, mistakes and all")
     p.set_defaults(func=_hierarchy)

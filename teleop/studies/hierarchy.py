@@ -8,8 +8,11 @@ The paper's comparison, on the humanoid with several demonstrators. Each simulat
   size (taught by the stop rule at the person's reaction time, patiently: no press on a view older than its last one);
 * ``monolithic-approach-and-stop``: one 5-state automaton over x, visibility and size, taught
   over the episodes of both hierarchy phases by the stop rule (patient about stopping, as the
-  hierarchy's) with the person's protocol at the person's reaction time, without the person's late and wrong presses and
-  overshooting turns. The comparison therefore favours the monolithic automaton.
+  hierarchy's) with the person's protocol at the person's reaction time.
+
+``teacher``: "faultless" (the default) teaches the stop rule without the person's late and wrong
+presses and overshooting turns, which favours the monolithic automaton; "person" has the person
+teach everything, mistakes and all, as the paper's one demonstrator taught both ways.
 
 Both are evaluated with the goal ``stop`` (standing still 15-40 cm from the ball for 2 s) from
 the same poses, with camera noise. Goal: the hierarchy needs at most half the examples for at
@@ -29,7 +32,7 @@ from hfa.library import Library
 from hfa.runner import on_cluster, run_trials
 from teleop import demonstration, worlds
 from teleop.evaluation import run_trials_from, summarize
-from teleop.recording import approach_and_stop, monolithic_approach_and_stop
+from teleop.recording import TEACHERS, approach_and_stop, monolithic_approach_and_stop
 from teleop.studies.novices import demonstrators, measured_reaction_s, study_setup
 
 RECIPES = {"hierarchy": (approach_and_stop, "approach_and_stop"), "monolithic": (monolithic_approach_and_stop, "approach_and_stop_flat")}
@@ -41,7 +44,8 @@ def _corrections(session) -> dict[str, int]:
     return {"n_corrections": len(records), "n_correction_examples": sum(len(r["examples"]) for r in records)}
 
 
-def _record_trial(index: int, *, study_seed: int, world: Mapping[str, Any], n: int, recipe: str, compensate: bool) -> dict[str, Any]:
+def _record_trial(index: int, *, study_seed: int, world: Mapping[str, Any], n: int, recipe: str, compensate: bool,
+                  teacher: str) -> dict[str, Any]:
     person = demonstrators(n, seed=study_seed)[index]
     reaction_s = measured_reaction_s(person) if compensate else 0.0
     make, name = RECIPES[recipe]
@@ -49,7 +53,7 @@ def _record_trial(index: int, *, study_seed: int, world: Mapping[str, Any], n: i
     try:
         with tempfile.TemporaryDirectory() as tmp:
             library = Path(tmp) / "library.json"
-            sessions = make(w, world, library, demonstrator=person, reaction_s=reaction_s)
+            sessions = make(w, world, library, demonstrator=person, reaction_s=reaction_s, teacher=teacher)
             demo = demonstration.build(world, sessions, note=f"hfa study hierarchy, demonstrator {index}")
             automaton = Library(library).load(name)
     finally:
@@ -62,12 +66,15 @@ def _record_trial(index: int, *, study_seed: int, world: Mapping[str, Any], n: i
 
 
 def hierarchy(*, n_demonstrators: int = 5, starts: Sequence[Any] = (1, 2, 3), trials: int = 5, time_limit_s: float = 90.0,
-              seed: int = 0, world_params: Mapping[str, Any] | None = None, compensate: bool = False, n_jobs: int = -1,
-              scheduler: str | None = None, progress: bool = True) -> dict[str, Any]:
+              seed: int = 0, world_params: Mapping[str, Any] | None = None, compensate: bool = False, teacher: str = "faultless",
+              n_jobs: int = -1, scheduler: str | None = None, progress: bool = True) -> dict[str, Any]:
     """Run the comparison; returns its figures (every trial included under ``trials``).
 
     ``compensate``: every session (hierarchy and monolithic alike) compensates the person's measured reaction time.
+    ``teacher``: who teaches the top level and the monolithic automaton by the stop rule (:data:`teleop.recording.TEACHERS`).
     """
+    if teacher not in TEACHERS:
+        raise ValueError(f"teacher must be one of {', '.join(TEACHERS)}, got {teacher!r}")
     people, world, starts = study_setup(n_demonstrators, starts, trials, time_limit_s, seed, world_params)
     t0 = time.perf_counter()
     per_person: list[dict[str, Any]] = [{"demonstrator": i, "profile": p.profile.to_dict(), "seed": p.seed}
@@ -76,7 +83,7 @@ def hierarchy(*, n_demonstrators: int = 5, starts: Sequence[Any] = (1, 2, 3), tr
         for recipe in RECIPES:
             taught = run_trials(_record_trial, n_demonstrators, seed=0, n_jobs=n_jobs, progress=progress,
                                 description=f"teaching ({recipe})", study_seed=seed, world=world, n=n_demonstrators, recipe=recipe,
-                                compensate=compensate)
+                                compensate=compensate, teacher=teacher)
             for entry, t in zip(per_person, taught):
                 rows = run_trials_from(t.pop("automaton"), world=world, starts=starts, trials=trials, seed=seed, time_limit_s=time_limit_s,
                                        goal="stop", n_jobs=n_jobs, progress=progress,
@@ -95,5 +102,5 @@ def hierarchy(*, n_demonstrators: int = 5, starts: Sequence[Any] = (1, 2, 3), tr
     totals["top_level_example_ratio"] = round(totals["top_level_examples"] / totals["monolithic_examples"], 3)
     return {"study": "hierarchy", "n_demonstrators": n_demonstrators, "world": world, "goal": "stop",
             "starts": [worlds.start_label(s) for s in starts], "trials_per_start": trials, "time_limit_s": time_limit_s, "seed": seed,
-            "compensate": compensate, "totals": totals, "goal_met": totals["example_ratio"] <= 0.5 and totals["hierarchy_success_rate"] >= totals["monolithic_success_rate"],
+            "compensate": compensate, "teacher": teacher, "totals": totals, "goal_met": totals["example_ratio"] <= 0.5 and totals["hierarchy_success_rate"] >= totals["monolithic_success_rate"],
             "demonstrators": per_person, "wall_time_s": round(time.perf_counter() - t0, 1)}

@@ -169,5 +169,5 @@ def hierarchy_lines(figures: Mapping[str, Any]) -> list[str]:
                  f"{t['monolithic_examples']} examples, {t['monolithic_success_rate']:.0%}; ratio {t['example_ratio']} "
                  f"(goal <= 0.5 with at least the same success: {'met' if figures['goal_met'] else 'not met'}); "
                  f"top level alone (servo already in the library) {t['top_level_examples']} examples, ratio {t['top_level_example_ratio']}")
-    lines.append(f"{figures['wall_time_s']} s wall")
+    lines.append(f"stop rule taught by: {figures['teacher']}; {figures['wall_time_s']} s wall")
     return lines
