@@ -104,12 +104,12 @@ def approach_and_stop(world, spec, library, *, demonstrator, journal_dir=None, o
     """Record "approach" (taught by ``demonstrator``), then "approach until the ball is big enough, then stop" on top of it
     (``reaction_s``: the person's measured reaction time, compensated in both phases' examples; ``teacher``: who teaches
     the top level, one of :data:`TEACHERS`)."""
+    stopper = _stop_teacher(demonstrator, registry.demonstrator(spec["id"], "stop_when_big"), patient=True, teacher=teacher)
     first = _session(world, spec, library, journal_dir, APPROACH_PLAN[0], name="approach", states=BALL_SERVO_STATES, features=BALL_SERVO_FEATURES,
                      reaction_s=reaction_s)
     _play(first, demonstrator, APPROACH_PLAN, on_tick)
     second = _session(world, spec, library, journal_dir, STOP_PLAN[0], name="approach_and_stop",
                       states={"approach": {"automaton": "approach"}, "stop": "stop"}, features=("ball_size", "ball_visible"), reaction_s=reaction_s)
-    stopper = _stop_teacher(demonstrator, registry.demonstrator(spec["id"], "stop_when_big"), patient=True, teacher=teacher)
     _play(second, stopper, STOP_PLAN, on_tick)
     return [first, second]
 
@@ -127,12 +127,12 @@ def monolithic_approach_and_stop(world, spec, library, *, demonstrator, journal_
     """The same task as one automaton (left, right, forwardL, forwardR, stop over x, visibility and size),
     taught over the hierarchy's episodes: the paper's comparison (variant a); ``reaction_s`` as for the hierarchy.
     ``teacher`` "person": the person decides by the stop rule over their own servo choice (overshooting turns included)."""
+    rule = registry.demonstrator(spec["id"], "stop_when_big", servo=demonstrator if teacher == "person" else demonstrator.protocol)
+    stopper = _stop_teacher(demonstrator, rule, patient={"stop"}, teacher=teacher)
     s = _session(world, spec, library, journal_dir, SERVO_PLAN[0], name="approach_and_stop_flat",
                  states={**BALL_SERVO_STATES, "stop": "stop"}, features=(*BALL_SERVO_FEATURES, "ball_size"), reaction_s=reaction_s)
-    servo = demonstrator if teacher == "person" else demonstrator.protocol
-    rule = registry.demonstrator(spec["id"], "stop_when_big", servo=servo)
     plan = [Episode(seed=e.seed, start=e.start, test=e.test, end_state="stop", time_limit_s=45.0) for e in APPROACH_PLAN + STOP_PLAN]
-    return [_play(s, _stop_teacher(demonstrator, rule, patient={"stop"}, teacher=teacher), plan, on_tick)]
+    return [_play(s, stopper, plan, on_tick)]
 
 
 def doorkey(world, spec, library, *, demonstrator=None, journal_dir=None, on_tick=None) -> list[Session]:

@@ -83,3 +83,54 @@ def test_a_simulated_novice_follows_its_profile(library):
             SkillProfile("bad", **bad)
     with pytest.raises(TypeError, match="SkillProfile"):
         SimulatedNovice({"name": "dict"})
+
+
+def _stop_presses(library, person, ticks=20):
+    """What ``person`` presses, deciding by the toy's stop rule over their own servo, on each tick near the ball (no press is made)."""
+    from conftest import TOY
+    from hfa import registry
+    from teleop.recording import BALL_SERVO_FEATURES, BALL_SERVO_STATES
+    from teleop.session import Session
+    from teleop.worlds import make_world
+
+    teacher = person.deciding_by(registry.demonstrator("hfa/Toy-v0", "stop_when_big", servo=person), patient={"stop"})
+    s = Session(make_world(TOY), name="flat", states={**BALL_SERVO_STATES, "stop": "stop"}, features=(*BALL_SERVO_FEATURES, "ball_size"),
+                library=library, seed=1, start=(-0.2, 0.0, 0.0), world_spec=TOY)  # 20 cm from the ball, facing it
+    try:
+        presses = []
+        for _ in range(ticks):
+            s.step()
+            presses.append(teacher.act(s))
+        s.direct("forwardL")
+        s.step()
+        presses.append(teacher.act(s))  # patient: the view 0.3 s old is from before that press
+        return presses
+    finally:
+        s.close()
+
+
+def test_a_person_teaching_the_stop_rule_keeps_their_late_presses(library):
+    from teleop.demonstrators import SimulatedNovice, SkillProfile
+
+    late = SkillProfile("late", reaction_median_s=0.3, late_rate=0.5)
+    presses = _stop_presses(library, SimulatedNovice(late, seed=3))
+    assert presses == _stop_presses(library, SimulatedNovice(late, seed=3)) != _stop_presses(library, SimulatedNovice(late, seed=4))
+    # The first two ticks' views are from before the session began (patient: no press); then a stop is due every tick.
+    exact = _stop_presses(library, SimulatedNovice(SkillProfile("exact", reaction_median_s=0.3)))
+    assert exact[:2] == [None, None] and set(exact[2:-1]) == {"stop"} and exact[-1] is None
+    assert set(presses[2:-1]) == {"stop", None} and presses[-1] is None  # some of them late
+
+
+def test_only_a_simulated_person_can_teach_the_stop_rule_as_the_person(library):
+    import pytest
+
+    from conftest import TOY
+    from teleop import recording
+    from teleop.worlds import check_spec, make_world
+
+    spec = check_spec(TOY)
+    for make in (recording.approach_and_stop, recording.monolithic_approach_and_stop):
+        with pytest.raises(TypeError, match="teacher 'person' needs a SimulatedNovice demonstrator, got ExpertDemonstrator"):
+            make(make_world(spec), spec, library, demonstrator=ExpertDemonstrator(), teacher="person")
+        with pytest.raises(ValueError, match=r"teacher must be one of \['faultless', 'person'\], got 'me'"):
+            make(make_world(spec), spec, library, demonstrator=ExpertDemonstrator(), teacher="me")

@@ -58,6 +58,7 @@ def test_a_short_hierarchy_study(tmp_path, capsys):
                  "--jobs", "1", "--out", str(out)]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert lines[0].startswith("0 steady: hierarchy ") and "monolithic" in lines[0] and lines[1].startswith("total: hierarchy ")
+    assert lines[2].startswith("stop rule taught by: faultless; ")
     figures = json.loads((out / "hierarchy.json").read_text())
     person = figures["demonstrators"][0]
     assert [p["name"] for p in person["hierarchy"]["phases"]] == ["approach", "approach_and_stop"]
@@ -65,9 +66,22 @@ def test_a_short_hierarchy_study(tmp_path, capsys):
     for recipe in ("hierarchy", "monolithic"):  # the plans end in tests, and the first episode is directed
         assert all(0 <= p["n_corrections"] < p["n_directives"] for p in person[recipe]["phases"])
     assert figures["totals"]["top_level_examples"] == person["hierarchy"]["phases"][1]["n_examples"]
-    assert figures["compensate"] is False and person["hierarchy"]["compensated_reaction_s"] == person["monolithic"]["compensated_reaction_s"] == 0
+    assert figures["teacher"] == "faultless" and figures["compensate"] is False and person["hierarchy"]["compensated_reaction_s"] == person["monolithic"]["compensated_reaction_s"] == 0
     assert figures["totals"]["example_ratio"] == round(person["hierarchy"]["n_examples"] / person["monolithic"]["n_examples"], 3)
     assert len(person["monolithic"]["trials"]) == 1 and (out / "examples.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_a_short_hierarchy_study_taught_by_the_person_alone(capsys):
+    from hfa.cli import main
+
+    assert main(["study", "hierarchy", "--demonstrators", "1", "--starts", "1", "--trials", "1", "--time-limit", "40",
+                 "--teacher", "person", "--jobs", "1", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out)
+    person = figures["demonstrators"][0]
+    assert figures["teacher"] == "person" and figures["totals"]["example_ratio"] == round(
+        person["hierarchy"]["n_examples"] / person["monolithic"]["n_examples"], 3)
+    for recipe in ("hierarchy", "monolithic"):
+        assert all(0 <= p["n_corrections"] < p["n_directives"] for p in person[recipe]["phases"])
 
 
 def test_bad_study_input_is_one_line(capsys):
