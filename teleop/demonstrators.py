@@ -14,7 +14,8 @@ from its journal meets the same demonstrator it had.
   late and wrong presses, overshooting turns and a protocol variant (the novices study).
 * The hierarchy's stop teacher is the world's own (its camera says how big the ball looks from
   where to stop): ``hfa.registry.demonstrator(world_id, "stop_when_big")``, seen through a
-  reaction delay as ``ExpertDemonstrator(protocol=...)``.
+  reaction delay as ``ExpertDemonstrator(protocol=...)``, or by the person themself,
+  :meth:`SimulatedNovice.deciding_by` (mistakes and all).
 """
 
 from __future__ import annotations
