@@ -86,6 +86,7 @@ class Panel:
                 cmd.do(*self.queue.get())
                 self._guarded(self._follow_world)
                 self._track()
+            cmd.settle(now)
             if cmd.session is not None and (cmd.one_step or not cmd.paused and now >= due):
                 cmd.one_step = False
                 self._guarded(self._tick)

@@ -15,6 +15,7 @@ truth runs on until reset.
 from __future__ import annotations
 
 import math
+import time
 import traceback
 from pathlib import Path
 from typing import Any
@@ -34,6 +35,8 @@ from teleop.session import Session
 
 SPEEDS = (0.25, 4.0)
 """Slowest and fastest speed the loop runs at (simulated seconds per wall second)."""
+SETTLE_S = 1.5
+"""How long after the last keystroke a refused or clamped speed is corrected in its box."""
 NOTES = {"direct": "drive_note", "test": "drive_note", "train": "drive_note", "toggle": "drive_note", "undo": "drive_note",
          "wrong": "drive_note", "forget": "drive_note", "resume": "drive_note", "fresh": "drive_note",
          "reset": "sim_note", "pause": "sim_note", "step": "sim_note", "speed": "sim_note", "save": "save_note",
@@ -59,6 +62,7 @@ class Commands:
             None for a world that draws its start from the seed).
         ended: How the episode ended (the outcome, "reached in N s" ...), or None while it runs.
         world_changed: Set when a command reset or rebuilt the world; the loop clears it.
+        speed_box_due: When the Speed box is to be set to the speed run at (a refused or clamped value was typed), or None.
     """
 
     def __init__(self, controls, library: LibraryOps, world, world_spec: dict, *, journal: Path, seed: int) -> None:
@@ -67,6 +71,7 @@ class Commands:
         self.session: Session | None = None
         self.starts = start_labels(world)
         self.paused, self.speed, self.start, self.world_changed = False, 1.0, _start(self.starts[0]), False
+        self.speed_box_due: float | None = None
         self.one_step = False  # set by "step": the loop runs one tick although paused
         self.blamed: list = []
         self.dropped: list = []  # dropped on "Drop", forgotten by the session at the next command unless U brings them back
@@ -313,15 +318,24 @@ class Commands:
             value = float(factor)
         except (TypeError, ValueError):
             value = math.nan
+        self.speed_box_due = time.monotonic() + SETTLE_S  # the box shows the speed run at, once typing stops
         if not math.isfinite(value):
-            self.controls.speed.value = self.speed
             raise SessionError(f"speed {factor!r} is not a number; still {self.speed:g}× real time")
         clamped = min(max(value, low), high)
         self.speed = clamped
         if clamped != value:
-            self.controls.speed.value = clamped
             return f"speed {value:g} is outside {low:g}..{high:g}: running at {clamped:g}× real time"
+        self.speed_box_due = None
         return ""
+
+    def settle(self, now: float) -> None:
+        """Put the speed the loop runs at in its box, once the person has stopped typing a value that was refused or clamped.
+
+        Not at once: every keystroke is a value, and "0.5" passes through "0", which writing "0.25" back would mangle.
+        """
+        if self.speed_box_due is not None and now >= self.speed_box_due:
+            self.speed_box_due = None
+            self.controls.speed.value = self.speed
 
     def check_end(self) -> None:
         """After a tick: once the world's ground truth says the run succeeded or failed, pause and say so, as an eval trial ends."""

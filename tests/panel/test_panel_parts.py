@@ -171,6 +171,27 @@ def test_the_loop_survives_an_error_in_a_tick_logs_it_and_shows_it(tmp_path, cap
         server.stop()
 
 
+def test_a_clamped_speed_is_corrected_in_its_box_only_once_typing_stops(tmp_path):
+    from teleop.panel_commands import SETTLE_S
+
+    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    try:
+        panel = Panel(server, ToyWorld(), {"id": "hfa/Toy-v0", "params": {}}, library=tmp_path / "lib.json", journal=tmp_path / "j.jsonl")
+        box = panel.controls.speed
+        panel.enqueue("speed", factor=0)  # the "0" of "0.5", typed key by key
+        _run_until(panel, lambda: panel.commands.speed == 0.25)
+        assert box.value == 1.0  # not overwritten while the person may still be typing
+        panel.enqueue("speed", factor=0.5)  # the value typed to its end
+        t0 = time.monotonic()
+        _run_until(panel, lambda: time.monotonic() - t0 > SETTLE_S + 0.3)
+        assert panel.commands.speed == 0.5 and box.value == 1.0
+        panel.enqueue("speed", factor=9)  # a value that stays out of range is corrected in the box
+        _run_until(panel, lambda: box.value == 4.0)
+        assert panel.commands.speed == 4.0
+    finally:
+        server.stop()
+
+
 def test_the_panel_plays_a_recorded_demonstration_to_the_same_examples(tmp_path):
     from teleop import demonstration
     from teleop.events import examples_digest
